@@ -1,0 +1,96 @@
+"""An independent mesh reference for smooth flows, built on py-pde.
+
+The 1D Euler equations in conservative form, dU/dt = -dF(U)/dx, on a py-pde
+`CartesianGrid`, with py-pde's compiled gradient operator (second-order central
+differences, its own ghost cells: periodic, or zero-gradient for "transmissive") and
+py-pde's fourth-order Runge-Kutta stepper. It shares no code with `finite_volume`, so
+agreement between the two on a smooth problem is evidence for both.
+
+Where it serves and where it cannot: central differences have no dissipation and no
+limiter. On smooth periodic flow (an advected density wave) the scheme converges at
+second order and matches MUSCL-Hancock to the discretisation error. At a shock it
+produces Gibbs oscillations that grow until the pressure turns negative: on the Sod
+tube the run stops with a named failure well before t = 0.2, at every resolution
+tried (`tests/verification/test_pde_mesh.py` asserts both behaviours). Use it for
+smooth problems only.
+
+This is the one module that imports py-pde; the import is deferred to the call.
+"""
+import time
+
+import numpy as np
+
+
+def _make_euler_pde(gamma, bc):
+    import numba
+    import pde
+
+    class Euler1D(pde.PDEBase):
+        """dU/dt = -dF/dx for U = (rho, rho v, E)."""
+
+        explicit_time_dependence = False
+
+        def evolution_rate(self, state, t=0.0):
+            rate = state.copy()
+            rate.data[:] = self._rate_function(state)(state.data, t)
+            return rate
+
+        def _rate_function(self, state):
+            grad = state.grid.make_operator("gradient", bc=bc, backend="numba")
+            g = gamma
+
+            @numba.njit
+            def rate(data, t):
+                rho, mom, en = data[0], data[1], data[2]
+                v = mom / rho
+                p = (g - 1.0) * (en - 0.5 * mom * v)
+                out = np.empty_like(data)
+                out[0] = -grad(mom)[0]
+                out[1] = -grad(mom * v + p)[0]
+                out[2] = -grad(v * (en + p))[0]
+                return out
+
+            return rate
+
+        def make_evolution_rate(self, state, backend):
+            return self._rate_function(state)
+
+    return Euler1D()
+
+
+def solve(w0, domain, t_end, gamma, cfl=0.4, boundary="periodic"):
+    """Advance primitive cell values w0 = (rho, v, p), shape (3, n), on `domain` to t_end.
+
+    Returns dict(w, steps, t, wall_s, compile_s) like `finite_volume.solve`."""
+    import pde
+
+    n = w0.shape[1]
+    if n < 2:
+        raise ValueError(f"cells = {n}: need at least 2")
+    periodic = boundary == "periodic"
+    if boundary not in ("periodic", "transmissive"):
+        raise ValueError(f"boundary = {boundary!r}: the py-pde solver supports periodic and transmissive")
+    grid = pde.CartesianGrid([list(domain)], [n], periodic=periodic)
+    bc = "periodic" if periodic else {"derivative": 0}
+    rho, v, p = w0
+    fields = [pde.ScalarField(grid, q) for q in (rho, rho * v, p / (gamma - 1.0) + 0.5 * rho * v * v)]
+    state = pde.FieldCollection(fields)
+    eq = _make_euler_pde(gamma, bc)
+    dx = (domain[1] - domain[0]) / n
+    smax = float(np.max(np.abs(v) + np.sqrt(gamma * p / rho)))
+    steps = int(np.ceil(t_end / (cfl * dx / smax)))
+    dt = t_end / steps
+    start = time.perf_counter()
+    stepper = pde.solvers.RungeKuttaSolver(eq, backend="numba").make_stepper(state, dt=dt)
+    compile_s = time.perf_counter() - start
+    start = time.perf_counter()
+    t_last = stepper(state, 0.0, t_end)
+    wall = time.perf_counter() - start
+    final = state
+    rho, mom, en = final.data
+    v = mom / rho
+    w = np.array([rho, v, (gamma - 1.0) * (en - 0.5 * mom * v)])
+    if not np.all(np.isfinite(w)) or np.any(w[0] <= 0.0) or np.any(w[2] <= 0.0):
+        bad = int(np.argmax(~np.isfinite(w).all(axis=0) | (w[0] <= 0.0) | (w[2] <= 0.0)))
+        raise FloatingPointError(f"pde: non-positive or non-finite state in cell {bad} by t = {t_end:.6g}")
+    return {"w": w, "steps": steps, "t": float(t_last), "wall_s": wall, "compile_s": compile_s}

@@ -1,0 +1,87 @@
+"""The `sph-verify` command."""
+import argparse
+import sys
+
+from studies import norms, problems
+from studies.errors import InputError
+
+
+def _problems(args):
+    for name in problems.names():
+        p = problems.load(name)
+        print(f"{name:20s} {p.kind:13s} t_end={p.t_end:<8g} {p.description}")
+
+
+def _report_solution(sol, problem, args, label):
+    errs = norms.errors(sol, problem)
+    print(f"{problem.name}: {label}, steps={sol.attrs['steps']}, time loop {sol.attrs['wall_s']:.4f} s")
+    print(norms.format_l1(errs, problem.window))
+    if args.plot:
+        from studies import plots
+        path = plots.profiles({label: sol}, problem, args.plot)
+        print(f"wrote {path}")
+    if args.out:
+        from studies.solution import write_netcdf
+        print(f"wrote {write_netcdf(sol, args.out)}")
+
+
+def _reference(args):
+    from studies import mesh
+    problem = problems.load(args.problem)
+    sol = mesh.run_reference(problem, args.solver, args.cells, flux=args.flux, limiter=args.limiter,
+                             cfl=args.cfl)
+    _report_solution(sol, problem, args, f"{args.solver}, {args.cells} cells")
+
+
+def _bench_mesh(args):
+    from studies import bench_mesh
+    ds = bench_mesh.run(args.problem, cells=tuple(args.cells), repeats=args.repeats)
+    print(f"{args.problem} to t_end, {args.repeats} repeats, median time loop, {ds.attrs['cpu']}")
+    print(bench_mesh.table(ds))
+    if args.out:
+        from studies.solution import write_netcdf
+        print(f"wrote {write_netcdf(ds, args.out)}")
+
+
+def _output_args(parser):
+    parser.add_argument("--out", help="write the Solution dataset here (netCDF)")
+    parser.add_argument("--plot", metavar="PNG", help="draw rho, v, p, e against the exact solution")
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog="sph-verify", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("problems", help="list the problem catalog").set_defaults(func=_problems)
+    ref = sub.add_parser("reference", help="run a reference solver on a problem")
+    ref.add_argument("problem", help="catalog name or TOML file")
+    ref.add_argument("--solver", choices=("exact", "godunov", "muscl", "pde"), default="muscl")
+    ref.add_argument("--cells", type=int, default=400)
+    ref.add_argument("--flux", choices=("hllc", "exact"), default="hllc")
+    ref.add_argument("--limiter", choices=("minmod", "vanleer", "mc"), default="mc")
+    ref.add_argument("--cfl", type=float, default=0.9)
+    _output_args(ref)
+    ref.set_defaults(func=_reference)
+    bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
+    bm.add_argument("problem", nargs="?", default="sod")
+    bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])
+    bm.add_argument("--repeats", type=int, default=5)
+    bm.add_argument("--out")
+    bm.set_defaults(func=_bench_mesh)
+    return parser
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        args.func(args)
+    except InputError as err:
+        print(f"sph-verify: error: {err}", file=sys.stderr)
+        return 2
+    except FloatingPointError as err:
+        print(f"sph-verify: run failed: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

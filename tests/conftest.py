@@ -1,0 +1,23 @@
+import os
+from pathlib import Path
+
+import pytest
+
+SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+
+
+def pytest_addoption(parser):
+    parser.addoption("--runslow", action="store_true", help="also run the full-size runs marked slow")
+
+
+def pytest_configure(config):
+    if config.getoption("--runslow"):
+        config.option.markexpr = ""
+
+
+@pytest.fixture(scope="session")
+def toro_table():
+    path = SHARED / "data" / "toro_table_4_3.csv"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: the Toro table ships in ../shared/data")
+    return path

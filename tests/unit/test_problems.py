@@ -1,0 +1,52 @@
+"""The problem catalog loads, and bad problem data is rejected naming the field."""
+import numpy as np
+import pytest
+
+from studies import problems
+from studies.errors import InputError
+
+SOD = {"kind": "riemann", "gamma": 1.4, "domain": [0.0, 1.0], "x0": 0.5, "t_end": 0.2,
+       "window": [0.0, 1.0], "left": {"rho": 1.0, "v": 0.0, "p": 1.0},
+       "right": {"rho": 0.125, "v": 0.0, "p": 0.1}}
+
+
+def test_catalog_has_the_required_problems():
+    required = {"sod-seed", "sod", "liu-liu", "toro-1", "toro-2", "toro-3", "toro-4", "toro-5",
+                "leblanc", "stationary-contact", "density-wave"}
+    assert required <= set(problems.names())
+    for name in problems.names():
+        p = problems.load(name)
+        assert p.window[0] >= p.domain[0] and p.window[1] <= p.domain[1]
+
+
+def test_sod_seed_is_the_article_tube():
+    p = problems.load("sod-seed")
+    assert p.gamma == pytest.approx(5 / 3)
+    assert p.left == pytest.approx((1.0, 0.0, 2 / 3 * 2.5))
+    assert p.right == pytest.approx((0.25, 0.0, 2 / 3 * 0.25 * 1.795))
+    assert p.domain == (-1.2, 1.2) and p.window == (-0.5, 0.5) and p.t_end == 0.2
+
+
+@pytest.mark.parametrize("change,field", [
+    ({"left": {"rho": 0.0, "v": 0.0, "p": 1.0}}, "left.rho"),
+    ({"right": {"rho": 1.0, "v": 0.0, "p": -1.0}}, "right.p"),
+    ({"gamma": 1.0}, "gamma"),
+    ({"t_end": 0.0}, "t_end"),
+    ({"window": [-1.0, 0.5]}, "window"),
+    ({"colour": "red"}, "colour"),
+    ({"left": {"rho": 1.0, "v": 0.0, "p": 1.0, "T": 3}}, "left.T"),
+    ({"boundary": "sticky"}, "boundary"),
+    ({"x0": 2.0}, "x0"),
+    ({"domain": [1.0, 0.0]}, "domain"),
+])
+def test_bad_problem_names_the_field(change, field):
+    with pytest.raises(InputError, match=field.replace(".", r"\.")):
+        problems.parse({**SOD, **change})
+
+
+def test_initial_state_and_exact_solution_agree_before_the_waves_arrive():
+    p = problems.load("sod")
+    x = np.array([-0.45, 0.45])
+    w = p.initial(x)
+    exact = p.exact(x, 0.05)
+    assert np.allclose(w[0], exact["rho"]) and np.allclose(w[2], exact["p"])
