@@ -61,6 +61,8 @@ def build_parser():
     ref.add_argument("--cfl", type=float, default=0.9)
     _output_args(ref)
     ref.set_defaults(func=_reference)
+    from studies import run_cli
+    run_cli.add_parser(sub, _output_args, _report_solution)
     bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
     bm.add_argument("problem", nargs="?", default="sod")
     bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])
@@ -74,7 +76,7 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
         args.func(args)
-    except InputError as err:
+    except (InputError, ValueError) as err:  # SceneError and the solvers' input checks too
         print(f"sph-verify: error: {err}", file=sys.stderr)
         return 2
     except FloatingPointError as err:

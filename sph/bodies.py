@@ -1,0 +1,275 @@
+"""Per-particle bodies of the SPH lifecycle (cell index -> density + EOS -> forces ->
+integrate), built from a scene's terms and compiled for both backends.
+
+Each body is a plain numba function of (i, arrays...) that does the work of particle i.
+The CPU backend calls it from a `prange` loop, the CUDA backend from a one-thread-per-
+particle kernel: the physics is one source. A factory closes over exactly the terms a
+scene asked for, so an unused term is neither compiled nor branched on at run time.
+
+Layout: positions and velocities are (dim, N); scalars are (N,). Particles are sorted
+by cell before each density pass, so a cell's particles are contiguous. `grid_f` holds
+[lo_0.., inv_cell_0.., period_0, wall_lo, wall_hi]; `grid_i` holds [ncell_0.., stride_0..].
+`ctl` holds the time-loop control values named below, on the device.
+"""
+import math
+
+import numba
+
+from sph import physics
+from sph.kernels import SUPPORT, make_kernel
+
+# ctl slots
+T, DT, T_END, DONE, DT_MIN, STEPS, DT_FLOOR = range(7)
+CTL_SIZE = 7
+# fail slots: [code, step]; code = pid * 8 + field + 1 (0: no failure); atomic min keeps
+# the lowest particle id, so the report is deterministic
+FIELDS = ("rho", "e", "x", "v", "dt")
+FROZEN = 1
+BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2}
+
+
+def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.01,
+                cfl=0.3, cfl_force=0.25):
+    """Compile the bodies for one scene specification; returns a dict of functions."""
+    w, dwdr = make_kernel(kernel, dim)
+    continuity = "continuity-density" in terms
+    visc = physics.monaghan_viscosity if "monaghan-viscosity" in terms else physics.no_viscosity
+    mode = BOUNDARY_MODES[boundary]
+    periodic = mode == 1
+    walls = mode == 2
+    noff = 3**dim
+    g = gamma
+
+    @numba.njit(inline="always")
+    def coord(x, k, grid_f, grid_i):
+        c = int(math.floor((x - grid_f[k]) * grid_f[dim + k]))
+        return min(max(c, 0), grid_i[k] - 1)
+
+    @numba.njit
+    def cell_of(i, pos, grid_f, grid_i):
+        lin = 0
+        for k in range(dim):
+            lin += coord(pos[k, i], k, grid_f, grid_i) * grid_i[dim + k]
+        return lin
+
+    @numba.njit(inline="always")
+    def neighbour_cell(i, o, pos, grid_f, grid_i):
+        """Linear index of the o-th of the 3^dim cells around particle i, or -1."""
+        lin = 0
+        for k in range(dim):
+            step = 1
+            for _ in range(k):
+                step *= 3
+            ck = coord(pos[k, i], k, grid_f, grid_i) + (o // step) % 3 - 1
+            n = grid_i[k]
+            if periodic and k == 0:
+                ck = (ck + n) % n
+            elif ck < 0 or ck >= n:
+                return -1
+            lin += ck * grid_i[dim + k]
+        return lin
+
+    @numba.njit(inline="always")
+    def separation(i, j, pos, grid_f, mirror):
+        """x_i - x_j along each axis (as a 3-tuple; unused axes 0), with the periodic
+        minimum image, or with j's mirror image across wall `mirror` (1 lo, 2 hi)."""
+        r0 = pos[0, i] - pos[0, j]
+        if periodic:
+            period = grid_f[2 * dim]
+            r0 -= period * math.floor(r0 / period + 0.5)
+        if mirror == 1:
+            r0 = pos[0, i] - (2.0 * grid_f[2 * dim + 1] - pos[0, j])
+        elif mirror == 2:
+            r0 = pos[0, i] - (2.0 * grid_f[2 * dim + 2] - pos[0, j])
+        r1 = pos[1, i] - pos[1, j] if dim > 1 else 0.0
+        r2 = pos[2, i] - pos[2, j] if dim > 2 else 0.0
+        return r0, r1, r2
+
+    @numba.njit(inline="always")
+    def images(i, pos, h, grid_f):
+        """How many wall images to visit for particle i: 1 (none) or more."""
+        if not walls:
+            return 1
+        reach = SUPPORT * h[i]
+        n = 1
+        if pos[0, i] - grid_f[2 * dim + 1] < reach:
+            n = 2
+        if grid_f[2 * dim + 2] - pos[0, i] < reach:
+            n = 3
+        return n
+
+    @numba.njit(inline="always")
+    def image_kind(i, pos, h, grid_f, img):
+        """Mirror code of image number img for particle i (0: the particle itself)."""
+        if img == 0:
+            return 0
+        reach = SUPPORT * h[i]
+        if img == 1 and pos[0, i] - grid_f[2 * dim + 1] < reach:
+            return 1
+        if img == 2 and grid_f[2 * dim + 2] - pos[0, i] < reach:
+            return 2
+        return -1
+
+    @numba.njit
+    def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl):
+        """Summation density rho_i = sum_j m_j W(r_ij, h_i), then the EOS."""
+        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+            return
+        hi = h[i]
+        reach2 = (SUPPORT * hi) ** 2
+        acc = 0.0
+        for img in range(images(i, pos, h, grid_f) if walls else 1):
+            mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
+            if mirror < 0:
+                continue
+            for o in range(noff):
+                cell = neighbour_cell(i, o, pos, grid_f, grid_i)
+                if cell < 0:
+                    continue
+                start = cell_start[cell]
+                for j in range(start, start + cell_count[cell]):
+                    r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
+                    d2 = r0 * r0 + r1 * r1 + r2 * r2
+                    if d2 < reach2:
+                        acc += m[j] * w(math.sqrt(d2), hi)
+        rho[i] = acc
+        p[i] = physics.pressure(acc, e[i], g)
+        c[i] = physics.sound_speed(acc, p[i], g)
+
+    @numba.njit
+    def forces(i, pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i,
+               cell_start, cell_count, grid_f, grid_i, ctl):
+        """Momentum and energy equations in Monaghan's symmetric form, the continuity
+        equation where the scene asks for it, and the particle's time-step limit."""
+        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+            return
+        hi, rhoi, pi, ci = h[i], rho[i], p[i], c[i]
+        pri = pi / (rhoi * rhoi)
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        dei = 0.0
+        drhoi = 0.0
+        vsig = 2.0 * ci
+        for img in range(images(i, pos, h, grid_f) if walls else 1):
+            mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
+            if mirror < 0:
+                continue
+            for o in range(noff):
+                cell = neighbour_cell(i, o, pos, grid_f, grid_i)
+                if cell < 0:
+                    continue
+                start = cell_start[cell]
+                for j in range(start, start + cell_count[cell]):
+                    if j == i and mirror == 0:
+                        continue
+                    r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
+                    d2 = r0 * r0 + r1 * r1 + r2 * r2
+                    hij = 0.5 * (hi + h[j])
+                    if d2 >= (SUPPORT * hij) ** 2 or d2 == 0.0:
+                        continue
+                    r = math.sqrt(d2)
+                    f = dwdr(r, hij) / r  # grad_i W = f * (x_i - x_j)
+                    vj0 = -vel[0, j] if mirror != 0 else vel[0, j]
+                    v0 = vel[0, i] - vj0
+                    v1 = vel[1, i] - vel[1, j] if dim > 1 else 0.0
+                    v2 = vel[2, i] - vel[2, j] if dim > 2 else 0.0
+                    vr = v0 * r0 + v1 * r1 + v2 * r2
+                    pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, alpha, beta, eps)
+                    coef = m[j] * (pri + p[j] / (rho[j] * rho[j]) + pij) * f
+                    a0 -= coef * r0
+                    a1 -= coef * r1
+                    a2 -= coef * r2
+                    dei += 0.5 * coef * vr
+                    if continuity:
+                        drhoi += m[j] * f * vr
+                    vsig = max(vsig, physics.signal_velocity(ci, c[j], vr, r))
+        acc[0, i] = a0
+        if dim > 1:
+            acc[1, i] = a1
+        if dim > 2:
+            acc[2, i] = a2
+        de[i] = dei
+        if continuity:
+            drho[i] = drhoi
+        amag = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+        limit = cfl * hi / vsig
+        if amag > 0.0:
+            limit = min(limit, cfl_force * math.sqrt(hi / amag))
+        dt_i[i] = limit
+
+    @numba.njit
+    def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl):
+        """First half of kick-drift-kick: drift with the half-kicked velocity and predict
+        v, e (and rho) at the end of the step; keep the old rates for the correction."""
+        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+            return
+        dt = ctl[DT]
+        for k in range(dim):
+            a = acc[k, i]
+            pos[k, i] += (vel[k, i] + 0.5 * dt * a) * dt
+            vel[k, i] += a * dt
+            acc_old[k, i] = a
+        e[i] += de[i] * dt
+        de_old[i] = de[i]
+        if continuity:
+            rho[i] += drho[i] * dt
+            drho_old[i] = drho[i]
+            p[i] = physics.pressure(rho[i], e[i], g)
+            c[i] = physics.sound_speed(rho[i], p[i], g)
+
+    @numba.njit
+    def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl, fail):
+        """Second kick: replace the predicted half of the step by the new rates, then
+        check the particle's state. Records the lowest failing id (deterministic)."""
+        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+            return 0
+        half = 0.5 * ctl[DT]
+        code = 0
+        for k in range(dim):
+            vel[k, i] += (acc[k, i] - acc_old[k, i]) * half
+            if not math.isfinite(vel[k, i]):
+                code = 4
+            if not math.isfinite(pos[k, i]):
+                code = 3
+        e[i] += (de[i] - de_old[i]) * half
+        if not (e[i] > 0.0 and math.isfinite(e[i])):
+            code = 2
+        if continuity:
+            rho[i] += (drho[i] - drho_old[i]) * half
+            p[i] = physics.pressure(rho[i], e[i], g)
+            c[i] = physics.sound_speed(rho[i], p[i], g)
+        if not (rho[i] > 0.0 and math.isfinite(rho[i])):
+            code = 1
+        if code == 0:
+            return 0
+        return pid[i] * 8 + code
+
+    @numba.njit
+    def finish(ctl, fail):
+        """Close the step just taken and choose the next: t += dt, dt = min over
+        particles, clipped to t_end; a collapsing step is a failure."""
+        if ctl[DONE] != 0.0:
+            return
+        if ctl[DT] > 0.0:
+            ctl[T] += ctl[DT]
+            ctl[STEPS] += 1.0
+        if fail[0] != 0:
+            fail[1] = int(ctl[STEPS])
+            ctl[DONE] = 1.0
+            return
+        remaining = ctl[T_END] - ctl[T]
+        if remaining <= 1e-12 * ctl[T_END]:
+            ctl[DONE] = 1.0
+            ctl[DT] = 0.0
+            return
+        dt = min(ctl[DT_MIN], remaining)
+        if dt < ctl[DT_FLOOR] and dt < remaining:
+            fail[0] = 5
+            fail[1] = int(ctl[STEPS])
+            ctl[DONE] = 1.0
+            dt = 0.0
+        ctl[DT] = dt
+
+    return {"cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
+            "correct": correct, "finish": finish, "continuity": continuity, "dim": dim}

@@ -1,0 +1,141 @@
+"""CPU backend: the bodies in numba `prange` loops, the whole time loop compiled.
+
+Small scenes run serial code (a parallel region costs more than their work), large ones
+parallel; both are compiled from the same bodies."""
+import numba
+import numpy as np
+
+from sph.bodies import DONE, DT_MIN, FROZEN
+
+PARALLEL_FROM = 20_000  # particles; below this the serial build is faster on 2 cores
+
+
+@numba.njit
+def _permute(a, order, tmp):
+    for k in range(order.size):
+        tmp[k] = a[order[k]]
+    a[:] = tmp
+
+
+@numba.njit
+def _permute2(a, order, tmp):
+    for d in range(a.shape[0]):
+        for k in range(order.size):
+            tmp[k] = a[d, order[k]]
+        a[d, :] = tmp
+
+
+def build(bodies, parallel):
+    """Compile (init, run_steps) for one set of bodies."""
+    cell_of = bodies["cell_of"]
+    density = bodies["density"]
+    forces = bodies["forces"]
+    advance = bodies["advance"]
+    correct = bodies["correct"]
+    finish = bodies["finish"]
+    continuity = bodies["continuity"]
+    jit = numba.njit(parallel=parallel)
+
+    @jit
+    def sort_by_cell(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                     kind, keys, cell_start, cell_count, grid_f, grid_i):
+        n = pid.size
+        for i in numba.prange(n):
+            keys[i] = cell_of(i, pos, grid_f, grid_i)
+        order = np.argsort(keys, kind="mergesort")  # stable: ties keep the current order
+        tmp = np.empty(n)
+        for a in (pos, vel, acc, acc_old):
+            _permute2(a, order, tmp)
+        for a in (m, h, rho, e, p, c, de, de_old, drho, drho_old):
+            _permute(a, order, tmp)
+        _permute(pid, order, np.empty(n, dtype=pid.dtype))
+        _permute(kind, order, np.empty(n, dtype=kind.dtype))
+        _permute(keys, order, np.empty(n, dtype=keys.dtype))
+        cell_count[:] = 0
+        for i in range(n):
+            cell_count[keys[i]] += 1
+        total = 0
+        for cell in range(cell_count.size):
+            cell_start[cell] = total
+            total += cell_count[cell]
+
+    @jit
+    def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl):
+        """Sort, density + EOS, forces and the time-step reduction."""
+        n = pid.size
+        sort_by_cell(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                     kind, keys, cell_start, cell_count, grid_f, grid_i)
+        if not continuity:
+            for i in numba.prange(n):
+                density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
+        for i in numba.prange(n):
+            forces(i, pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i,
+                   cell_start, cell_count, grid_f, grid_i, ctl)
+        dt_min = np.inf
+        for i in range(n):
+            if kind[i] != FROZEN:
+                dt_min = min(dt_min, dt_i[i])
+        ctl[DT_MIN] = dt_min
+
+    @jit
+    def run_steps(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail):
+        n = pid.size
+        codes = np.zeros(n, dtype=np.int64)
+        for _ in range(steps):
+            if ctl[DONE] != 0.0:
+                break
+            for i in numba.prange(n):
+                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl)
+            evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl)
+            for i in numba.prange(n):
+                codes[i] = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
+                                   drho_old, kind, ctl, fail)
+            for i in range(n):
+                if codes[i] != 0 and (fail[0] == 0 or codes[i] < fail[0]):
+                    fail[0] = codes[i]
+            finish(ctl, fail)
+
+    @jit
+    def init(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+             kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail):
+        evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl)
+        finish(ctl, fail)
+
+    return init, run_steps
+
+
+class CpuBackend:
+    name = "cpu"
+
+    def __init__(self, bodies, n):
+        self.parallel = n >= PARALLEL_FROM
+        self.device = f"cpu ({numba.config.NUMBA_NUM_THREADS} threads, {'parallel' if self.parallel else 'serial'})"
+        self._init, self._run = build(bodies, self.parallel)
+
+    def to_device(self, arrays):
+        return {k: np.array(v, copy=True) for k, v in arrays.items()}
+
+    def to_host(self, state, names=None):
+        return {k: np.array(state[k], copy=True) for k in (names or state)}
+
+    def copy(self, state):
+        return self.to_device(state)
+
+    def init(self, args):
+        self._init(*args)
+
+    def run_steps(self, k, args):
+        self._run(k, *args)
+
+    def control(self, state):
+        return state["ctl"].copy(), state["fail"].copy()
+
+    def set_control(self, state, ctl):
+        state["ctl"][:] = ctl
+
+    def synchronize(self):
+        pass

@@ -1,0 +1,262 @@
+"""The SPH engine: a scene's particles and method in, the final particle state out.
+
+The time loop runs on the backend's device; the host looks at the control values only
+every `check_every` steps (to stop at t_end or on a failure), keeping the state at each
+look as the last good one. A failure raises `SimulationError` carrying that state."""
+from dataclasses import dataclass, field
+import math
+import time
+
+import numpy as np
+
+from sph import bodies as B
+from sph.kernels import KERNELS, SUPPORT
+
+TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity")
+DENSITY_TERMS = ("summation-density", "continuity-density")
+BOUNDARIES = tuple(B.BOUNDARY_MODES)
+BACKENDS = ("auto", "cpu", "cuda")
+STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", "de", "de_old",
+         "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
+         "ctl", "fail")
+
+
+class SceneError(ValueError):
+    """Bad scene input; the message names the field and the value."""
+
+
+class SimulationError(RuntimeError):
+    """A run that went bad; `state` is the last good particle state (host arrays)."""
+
+    def __init__(self, message, state, t, steps):
+        super().__init__(message)
+        self.state, self.t, self.steps = state, t, steps
+
+
+@dataclass
+class Scene:
+    """Particles (pos, vel: (dim, N); rho, e, m, h: (N,); frozen: bool (N,)) and the
+    method. `domain` bounds the box along axis 0 (walls, period)."""
+
+    pos: np.ndarray
+    vel: np.ndarray
+    rho: np.ndarray
+    e: np.ndarray
+    m: np.ndarray
+    h: np.ndarray
+    gamma: float
+    t_end: float
+    domain: tuple
+    terms: tuple = ("summation-density", "momentum", "energy", "monaghan-viscosity")
+    kernel: str = "cubic"
+    boundary: str = "free"
+    alpha: float = 1.0
+    beta: float = 1.0
+    eps: float = 0.01
+    cfl: float = 0.3
+    cfl_force: float = 0.25
+    frozen: np.ndarray = None
+    name: str = "scene"
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def dim(self):
+        return self.pos.shape[0]
+
+    @property
+    def n(self):
+        return self.pos.shape[1]
+
+    @property
+    def density(self):
+        return next(t for t in self.terms if t in DENSITY_TERMS).split("-")[0]
+
+    def validate(self):
+        def bad(name, value, why):
+            raise SceneError(f"{name} = {value!r}: {why}")
+
+        if self.pos.ndim != 2 or self.pos.shape[0] not in (1, 2, 3):
+            bad("pos.shape", self.pos.shape, "must be (dim, N) with dim 1, 2 or 3")
+        if self.n < 2:
+            bad("n", self.n, "need at least 2 particles")
+        for name in ("rho", "e", "m", "h"):
+            a = getattr(self, name)
+            if a.shape != (self.n,):
+                bad(f"{name}.shape", a.shape, f"must be ({self.n},)")
+            if not np.all(np.isfinite(a)) or np.any(a <= 0):
+                i = int(np.argmax(~(np.isfinite(a) & (a > 0))))
+                bad(f"{name}[{i}]", float(a[i]), "must be finite and > 0")
+        if not self.gamma > 1.0:
+            bad("gamma", self.gamma, "must be > 1")
+        if not self.t_end > 0.0:
+            bad("t_end", self.t_end, "must be > 0")
+        if not 0.0 < self.cfl <= 1.0:
+            bad("cfl", self.cfl, "must be in (0, 1]")
+        if not 0.0 < self.cfl_force <= 1.0:
+            bad("cfl_force", self.cfl_force, "must be in (0, 1]")
+        for name in ("alpha", "beta", "eps"):
+            if not getattr(self, name) >= 0.0:
+                bad(name, getattr(self, name), "must be >= 0")
+        if self.kernel not in KERNELS:
+            bad("kernel", self.kernel, f"must be one of {', '.join(KERNELS)}")
+        if self.boundary not in BOUNDARIES:
+            bad("boundary", self.boundary, f"must be one of {', '.join(BOUNDARIES)}")
+        unknown = [t for t in self.terms if t not in TERMS]
+        if unknown:
+            bad("terms", unknown[0], f"unknown term; known: {', '.join(TERMS)}")
+        if sum(t in DENSITY_TERMS for t in self.terms) != 1:
+            bad("terms", list(self.terms), f"need exactly one of {', '.join(DENSITY_TERMS)}")
+        for required in ("momentum", "energy"):
+            if required not in self.terms:
+                bad("terms", list(self.terms), f"gas dynamics needs {required!r}")
+
+
+def _grid(scene):
+    """Cell grid over the particles' box with cells no smaller than the kernel support.
+    Particles that later leave the box are clamped into its edge cells, which keeps
+    every pair within reach (see bodies.coord)."""
+    dim = scene.dim
+    size = SUPPORT * float(np.max(scene.h))
+    lo = np.empty(dim)
+    ncell = np.empty(dim, dtype=np.int64)
+    inv = np.empty(dim)
+    for k in range(dim):
+        if k == 0 and scene.boundary in ("periodic", "walls"):
+            a, b = scene.domain
+        else:
+            a, b = float(scene.pos[k].min()) - size, float(scene.pos[k].max()) + size
+        ncell[k] = max(1, int(math.floor((b - a) / size)))
+        lo[k] = a
+        inv[k] = ncell[k] / (b - a)
+    if scene.boundary == "periodic" and ncell[0] < 3:
+        raise SceneError(f"domain = {list(scene.domain)}: a periodic box needs >= 3 kernel supports")
+    stride = np.cumprod(np.concatenate([[1], ncell[:-1]])).astype(np.int64)
+    period = scene.domain[1] - scene.domain[0]
+    grid_f = np.concatenate([lo, inv, [period, scene.domain[0], scene.domain[1]]])
+    return grid_f, np.concatenate([ncell, stride]), int(np.prod(ncell))
+
+
+def initial_state(scene):
+    """Host arrays of the full engine state, in STATE order."""
+    n, dim = scene.n, scene.dim
+    grid_f, grid_i, ncells = _grid(scene)
+    frozen = np.zeros(n, bool) if scene.frozen is None else np.asarray(scene.frozen, bool)
+    rho = scene.rho.astype(np.float64)
+    p = (scene.gamma - 1.0) * rho * scene.e
+    ctl = np.zeros(B.CTL_SIZE)
+    ctl[B.T_END] = scene.t_end
+    ctl[B.DT_FLOOR] = 1e-9 * scene.t_end
+    z = np.zeros
+    return {
+        "pid": np.arange(n, dtype=np.int64), "pos": np.array(scene.pos, np.float64, copy=True),
+        "vel": np.array(scene.vel, np.float64, copy=True), "acc": z((dim, n)), "acc_old": z((dim, n)),
+        "m": scene.m.astype(np.float64), "h": scene.h.astype(np.float64), "rho": rho,
+        "e": scene.e.astype(np.float64), "p": p, "c": np.sqrt(scene.gamma * p / rho),
+        "de": z(n), "de_old": z(n), "drho": z(n), "drho_old": z(n),
+        "kind": np.where(frozen, B.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
+        "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
+        "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl, "fail": z(2, np.int64)}
+
+
+_BODIES = {}
+
+
+def compiled_bodies(scene):
+    key = (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
+           scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force)
+    if key not in _BODIES:
+        _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
+                                     scene.gamma, scene.alpha, scene.beta, scene.eps, scene.cfl,
+                                     scene.cfl_force)
+    return _BODIES[key]
+
+
+def cuda_available():
+    try:
+        from numba import cuda
+        return cuda.is_available()
+    except Exception:  # a missing driver raises many kinds of error; all mean "no GPU"
+        return False
+
+
+def make_backend(name, scene):
+    if name not in BACKENDS:
+        raise SceneError(f"backend = {name!r}: must be one of {', '.join(BACKENDS)}")
+    if name == "auto":
+        name = "cuda" if cuda_available() else "cpu"
+    if name == "cuda":
+        if not cuda_available():
+            raise SceneError("backend = 'cuda': no CUDA GPU is available on this machine")
+        from sph.cuda import CudaBackend
+        return CudaBackend(compiled_bodies(scene), scene.n)
+    from sph.cpu import CpuBackend
+    return CpuBackend(compiled_bodies(scene), scene.n)
+
+
+OUTPUT = ("pid", "pos", "vel", "rho", "e", "m", "h", "kind")
+
+
+def run(scene, backend="auto", check_every=64, snapshots=0):
+    """Advance a scene to t_end. Returns a dict with the host state (sorted by pid),
+    t, steps, wall_s (the time loop alone), compile_s, backend, device, and `frames`:
+    the states at `snapshots` evenly spaced times before t_end (the time step is
+    clipped to land on each)."""
+    scene.validate()
+    if isinstance(snapshots, bool) or not isinstance(snapshots, int) or snapshots < 0:
+        raise SceneError(f"snapshots = {snapshots!r}: must be an integer >= 0")
+    be = make_backend(backend, scene)
+    host = initial_state(scene)
+
+    start = time.perf_counter()
+    warm = dict(host, ctl=host["ctl"].copy())
+    warm["ctl"][B.T_END] = 1e-6 * scene.t_end  # a throw-away step that compiles every kernel
+    warm = be.to_device(warm)
+    be.init([warm[k] for k in STATE])
+    be.run_steps(1, [warm[k] for k in STATE])
+    be.synchronize()
+    compile_s = time.perf_counter() - start
+
+    state = be.to_device(host)
+    args = [state[k] for k in STATE]
+    targets = [scene.t_end * (k + 1) / (snapshots + 1) for k in range(snapshots)] + [scene.t_end]
+    frames = []
+    start = time.perf_counter()
+    be.init(args)
+    good = be.copy(state)
+    for target in targets:
+        ctl, _ = be.control(state)
+        ctl[B.T_END], ctl[B.DONE] = target, 0.0
+        ctl[B.DT] = min(ctl[B.DT_MIN], target - ctl[B.T])
+        be.set_control(state, ctl)
+        while True:
+            be.run_steps(check_every, args)
+            ctl, fail = be.control(state)
+            if fail[0] != 0:
+                raise _failure(fail, ctl, host, be.to_host(good, OUTPUT + ("ctl",)))
+            good = be.copy(state)
+            if ctl[B.DONE] != 0.0:
+                break
+        if target < scene.t_end:
+            frames.append(dict(_sorted(be.to_host(state, OUTPUT)), t=float(ctl[B.T])))
+    be.synchronize()
+    wall = time.perf_counter() - start
+    return {"state": _sorted(be.to_host(state, OUTPUT)), "t": float(ctl[B.T]),
+            "steps": int(ctl[B.STEPS]), "wall_s": wall, "compile_s": compile_s,
+            "backend": be.name, "device": be.device, "frames": frames}
+
+
+def _failure(fail, ctl, host, good):
+    code = int(fail[0])
+    if code == 5:
+        what = f"time step collapsed below {host['ctl'][B.DT_FLOOR]:.3g}"
+    else:
+        what = f"non-finite or non-positive {B.FIELDS[code % 8 - 1]} of particle {code // 8}"
+    t_good = float(good.pop("ctl")[B.T])
+    msg = (f"{what} at step {int(fail[1])}, t = {ctl[B.T]:.6g}; "
+           f"last good state: t = {t_good:.6g}")
+    return SimulationError(msg, _sorted(good), t_good, int(fail[1]))
+
+
+def _sorted(state):
+    order = np.argsort(state["pid"], kind="stable")
+    return {k: v[..., order] for k, v in state.items()}

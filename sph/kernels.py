@@ -1,0 +1,83 @@
+"""Smoothing kernels W(r, h) and dW/dr with compact support 2h, normalised in 1, 2 and
+3 dimensions. Plain numba functions: callable from njit code and CUDA kernels alike."""
+import math
+
+import numba
+
+SUPPORT = 2.0  # both kernels vanish for r >= 2h
+
+# sigma_d: the normalisation of each kernel in d dimensions (index d - 1), times h^-d
+_SIGMA = {
+    "cubic": (2.0 / 3.0, 10.0 / (7.0 * math.pi), 1.0 / math.pi),
+    "wendland-c2": (5.0 / 8.0, 7.0 / (4.0 * math.pi), 21.0 / (16.0 * math.pi)),
+}
+KERNELS = tuple(_SIGMA)
+
+
+def make_kernel(name, dim):
+    """(w, dwdr) for kernel `name` in `dim` dimensions; each takes (r, h)."""
+    if name not in _SIGMA:
+        raise ValueError(f"kernel = {name!r}: must be one of {', '.join(KERNELS)}")
+    if dim not in (1, 2, 3):
+        raise ValueError(f"dim = {dim!r}: must be 1, 2 or 3")
+    sigma = _SIGMA[name][dim - 1]
+    d = float(dim)
+
+    if name == "cubic":
+        @numba.njit(inline="always")
+        def w(r, h):
+            q = r / h
+            norm = sigma / h**d
+            if q < 1.0:
+                return norm * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+            if q < 2.0:
+                t = 2.0 - q
+                return norm * 0.25 * t * t * t
+            return 0.0
+
+        @numba.njit(inline="always")
+        def dwdr(r, h):
+            q = r / h
+            norm = sigma / h ** (d + 1.0)
+            if q < 1.0:
+                return norm * (-3.0 * q + 2.25 * q * q)
+            if q < 2.0:
+                t = 2.0 - q
+                return -norm * 0.75 * t * t
+            return 0.0
+    elif dim == 1:
+        # Wendland C2 for 1D: (1 - q/2)^3 (1 + 3q/2)
+        @numba.njit(inline="always")
+        def w(r, h):
+            q = r / h
+            if q >= 2.0:
+                return 0.0
+            t = 1.0 - 0.5 * q
+            return sigma / h * t * t * t * (1.0 + 1.5 * q)
+
+        @numba.njit(inline="always")
+        def dwdr(r, h):
+            q = r / h
+            if q >= 2.0:
+                return 0.0
+            t = 1.0 - 0.5 * q
+            return sigma / (h * h) * (-3.0 * q * t * t)
+    else:
+        # Wendland C2 for 2D and 3D: (1 - q/2)^4 (1 + 2q)
+        @numba.njit(inline="always")
+        def w(r, h):
+            q = r / h
+            if q >= 2.0:
+                return 0.0
+            t = 1.0 - 0.5 * q
+            return sigma / h**d * t * t * t * t * (1.0 + 2.0 * q)
+
+        @numba.njit(inline="always")
+        def dwdr(r, h):
+            q = r / h
+            if q >= 2.0:
+                return 0.0
+            t = 1.0 - 0.5 * q
+            return sigma / h ** (d + 1.0) * (-5.0 * q * t * t * t)
+
+    return w, dwdr

@@ -1,0 +1,37 @@
+"""Pair and particle formulas of SPH gas dynamics (Monaghan 1992), written once as
+plain numba functions and compiled for both backends."""
+import math
+
+import numba
+
+
+@numba.njit(inline="always")
+def pressure(rho, e, gamma):
+    return (gamma - 1.0) * rho * e
+
+
+@numba.njit(inline="always")
+def sound_speed(rho, p, gamma):
+    return math.sqrt(gamma * p / rho)
+
+
+@numba.njit(inline="always")
+def monaghan_viscosity(vr, r2, ci, cj, rhoi, rhoj, h, alpha, beta, eps):
+    """Pi_ij of Monaghan (1992): non-zero only for approaching pairs (v_ij . r_ij < 0);
+    eps h^2 keeps mu finite at small separation."""
+    if vr >= 0.0:
+        return 0.0
+    mu = h * vr / (r2 + eps * h * h)
+    return (-alpha * 0.5 * (ci + cj) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj))
+
+
+@numba.njit(inline="always")
+def no_viscosity(vr, r2, ci, cj, rhoi, rhoj, h, alpha, beta, eps):
+    return 0.0
+
+
+@numba.njit(inline="always")
+def signal_velocity(ci, cj, vr, r):
+    """Monaghan (1997): c_i + c_j - 3 w_ij with w_ij the approach speed along r_ij."""
+    w = vr / r if r > 0.0 else 0.0
+    return ci + cj - 3.0 * min(w, 0.0)

@@ -1,0 +1,165 @@
+"""Scenes: a problem plus an SPH method, as data (`studies/scenes/*.toml`), turned into
+the engine's particle arrays.
+
+Riemann problems get equal-mass particles on a regular lattice per side: the particle
+mass is the total mass over `n`, spacing m / rho per side, left particles at
+x0 - k dx_L and right ones at x0 + k dx_R (k = 1, 2, ...), exactly the seed article's
+layout. The density wave gets equal masses placed by inverting its cumulative mass.
+Transmissive problem ends become `buffer` ends: frozen particles continuing the lattice
+for two kernel supports, so the fluid sees the undisturbed state (exact as long as no
+wave reaches the end, which the catalog's domains ensure).
+"""
+import json
+import math
+from pathlib import Path
+import tomllib
+
+import numpy as np
+
+from sph.engine import DENSITY_TERMS, Scene
+from sph.kernels import SUPPORT
+from studies import problems
+from studies.errors import InputError
+
+CATALOG = Path(__file__).parent / "scenes"
+DEFAULTS = {"n": 400, "h": None, "eta": 1.5, "kernel": "cubic", "boundary": None,
+            "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
+            "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25}
+SCENE_BOUNDARIES = ("free", "buffer", "periodic", "walls")
+_FROM_PROBLEM = {"transmissive": "buffer", "periodic": "periodic", "reflective": "walls"}
+
+
+def names():
+    return sorted(p.stem for p in CATALOG.glob("*.toml"))
+
+
+def method_for(name, overrides=None):
+    """(problem, method dict) for a scene file or a catalog problem, with overrides
+    (already typed) applied. Unknown keys are rejected."""
+    path = Path(name)
+    data = {}
+    if path.suffix == ".toml":
+        if not path.exists():
+            raise InputError(f"scene = {name!r}: no such file")
+        data = tomllib.loads(path.read_text())
+    elif (CATALOG / f"{name}.toml").exists():
+        data = tomllib.loads((CATALOG / f"{name}.toml").read_text())
+    else:
+        data = {"problem": name}  # any catalog problem is a scene with the default method
+    problem = problems.load(data.pop("problem", name))
+    method = dict(DEFAULTS)
+    for source in (data, overrides or {}):
+        for key, value in source.items():
+            if key not in DEFAULTS:
+                raise InputError(f"{key}: unknown scene key (known: {', '.join(DEFAULTS)})")
+            method[key] = value
+    if method["boundary"] is None:
+        method["boundary"] = _FROM_PROBLEM[problem.boundary]
+    _check(method)
+    return problem, method
+
+
+def with_density(method, density):
+    """The method with its density term replaced by `density` (summation|continuity)."""
+    term = f"{density}-density"
+    if term not in DENSITY_TERMS:
+        raise InputError(f"density = {density!r}: must be summation or continuity")
+    terms = [t for t in method["terms"] if t not in DENSITY_TERMS]
+    return dict(method, terms=[term] + terms)
+
+
+def parse_set(pairs):
+    """--set key=value pairs, typed by the default's type."""
+    out = {}
+    for pair in pairs or []:
+        if "=" not in pair:
+            raise InputError(f"--set {pair!r}: expected key=value")
+        key, text = pair.split("=", 1)
+        if key not in DEFAULTS:
+            raise InputError(f"{key}: unknown scene key (known: {', '.join(DEFAULTS)})")
+        if key == "terms":
+            out[key] = [t for t in text.split(",") if t]
+        elif key in ("kernel", "boundary"):
+            out[key] = text
+        else:
+            try:
+                out[key] = int(text) if key == "n" else float(text)
+            except ValueError:
+                raise InputError(f"{key} = {text!r}: must be a number") from None
+    return out
+
+
+def _check(method):
+    n = method["n"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
+        raise InputError(f"n = {n!r}: must be an integer >= 2")
+    if method["h"] is not None and not (isinstance(method["h"], (int, float)) and method["h"] > 0):
+        raise InputError(f"h = {method['h']!r}: must be > 0")
+    if not (isinstance(method["eta"], (int, float)) and method["eta"] > 0):
+        raise InputError(f"eta = {method['eta']!r}: must be > 0")
+    if method["boundary"] not in SCENE_BOUNDARIES:
+        raise InputError(f"boundary = {method['boundary']!r}: must be one of {', '.join(SCENE_BOUNDARIES)}")
+    if not isinstance(method["terms"], list):
+        raise InputError(f"terms = {method['terms']!r}: must be a list of term names")
+
+
+def _lattice(problem, method):
+    """Positions, spacings and frozen flags for a Riemann problem."""
+    (a, b), x0 = problem.domain, problem.x0
+    rl, rr = problem.left[0], problem.right[0]
+    mass = (rl * (x0 - a) + rr * (b - x0)) / method["n"]
+    dxl, dxr = mass / rl, mass / rr
+    nl, nr = round((x0 - a) / dxl), round((b - x0) / dxr)
+    if nl < 1 or nr < 1:
+        raise InputError(f"n = {method['n']}: too few particles for both sides of the jump")
+    buffer = method["boundary"] == "buffer"
+    h_max = method["h"] or method["eta"] * max(dxl, dxr)
+    extra_l = math.ceil(2 * SUPPORT * h_max / dxl) if buffer else 0
+    extra_r = math.ceil(2 * SUPPORT * h_max / dxr) if buffer else 0
+    kl = np.arange(nl + extra_l, 0, -1)
+    kr = np.arange(1, nr + extra_r + 1)
+    x = np.concatenate([x0 - kl * dxl, x0 + kr * dxr])
+    spacing = np.concatenate([np.full(kl.size, dxl), np.full(kr.size, dxr)])
+    frozen = np.concatenate([kl > nl, kr > nr])
+    return x, spacing, frozen, mass
+
+
+def _wave_positions(problem, n):
+    """Equal-mass positions of the density wave: M(x_k) = (k + 1/2) m, by Newton."""
+    (a, b), w = problem.domain, problem.wave
+    length = b - a
+    kk = 2 * math.pi * w["wavenumber"] / length
+    total = w["rho0"] * length  # the sine integrates to zero over whole wavelengths
+    target = (np.arange(n) + 0.5) * total / n
+    x = a + target / w["rho0"]
+    for _ in range(50):
+        cum = w["rho0"] * ((x - a) + w["amplitude"] * (1 - np.cos(kk * (x - a))) / kk)
+        x = x - (cum - target) / problem.initial(x)[0]
+    return x, total / n
+
+
+def build(problem, method, name=None):
+    """The engine Scene for a problem and a method dict."""
+    if problem.kind == "riemann":
+        x, spacing, frozen, mass = _lattice(problem, method)
+    else:
+        x, mass = _wave_positions(problem, method["n"])
+        frozen = np.zeros(x.size, bool)
+        spacing = mass / problem.initial(x)[0]
+    rho, v, p = problem.initial(x)
+    if problem.kind == "riemann":  # the jump sits between lattice points: assign by side
+        left = x < problem.x0
+        for q, k in ((rho, 0), (v, 1), (p, 2)):
+            q[:] = np.where(left, problem.left[k], problem.right[k])
+    h = np.full(x.size, float(method["h"])) if method["h"] else method["eta"] * spacing
+    boundary = {"buffer": "free"}.get(method["boundary"], method["boundary"])
+    return Scene(pos=x[None, :], vel=v[None, :], rho=rho, e=p / ((problem.gamma - 1.0) * rho),
+                 m=np.full(x.size, mass), h=h, gamma=problem.gamma, t_end=problem.t_end,
+                 domain=problem.domain, terms=tuple(method["terms"]), kernel=method["kernel"],
+                 boundary=boundary, alpha=float(method["alpha"]), beta=float(method["beta"]),
+                 eps=float(method["eps"]), cfl=float(method["cfl"]),
+                 cfl_force=float(method["cfl_force"]), frozen=frozen, name=name or problem.name)
+
+
+def describe(method):
+    return json.loads(json.dumps(method))
