@@ -21,9 +21,13 @@ from sph.kernels import SUPPORT, make_kernel
 # ctl slots
 T, DT, T_END, DONE, DT_MIN, STEPS, DT_FLOOR = range(7)
 CTL_SIZE = 7
-# fail slots: [code, step]; code = pid * 8 + field + 1 (0: no failure); atomic min keeps
-# the lowest particle id, so the report is deterministic
+# fail slots: [code, step]; code = pid * 8 + field number (1-based in FIELDS), NO_FAIL
+# when none; an atomic min keeps the lowest particle id, so the report is deterministic
 FIELDS = ("rho", "e", "x", "v", "dt")
+NO_FAIL = 2**62
+DT_FAIL = FIELDS.index("dt") + 1
+# arrays carried through the sort by cell; the rest are recomputed after it
+PERMUTED = ("pid", "pos", "vel", "acc_old", "m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "kind")
 FROZEN = 1
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2}
 
@@ -112,11 +116,13 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
 
     @numba.njit
     def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl):
-        """Summation density rho_i = sum_j m_j W(r_ij, h_i), then the EOS."""
+        """Summation density rho_i = sum_j m_j W(r_ij, h_ij), then the EOS. The pair
+        length h_ij = (h_i + h_j) / 2 is the one the forces use: with a gather length
+        h_i instead, a jump in h (equal masses across a density jump) unbalances the
+        pressure at the contact."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
         hi = h[i]
-        reach2 = (SUPPORT * hi) ** 2
         acc = 0.0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
@@ -130,8 +136,9 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 for j in range(start, start + cell_count[cell]):
                     r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    if d2 < reach2:
-                        acc += m[j] * w(math.sqrt(d2), hi)
+                    hij = 0.5 * (hi + h[j])
+                    if d2 < (SUPPORT * hij) ** 2:
+                        acc += m[j] * w(math.sqrt(d2), hij)
         rho[i] = acc
         p[i] = physics.pressure(acc, e[i], g)
         c[i] = physics.sound_speed(acc, p[i], g)
@@ -199,7 +206,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         dt_i[i] = limit
 
     @numba.njit
-    def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl):
+    def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
         v, e (and rho) at the end of the step; keep the old rates for the correction."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
@@ -210,6 +217,9 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             pos[k, i] += (vel[k, i] + 0.5 * dt * a) * dt
             vel[k, i] += a * dt
             acc_old[k, i] = a
+        if periodic:  # back into the box, which the cell search assumes
+            lo, period = grid_f[2 * dim + 1], grid_f[2 * dim]
+            pos[0, i] = lo + (pos[0, i] - lo) % period
         e[i] += de[i] * dt
         de_old[i] = de[i]
         if continuity:
@@ -219,7 +229,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             c[i] = physics.sound_speed(rho[i], p[i], g)
 
     @numba.njit
-    def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl, fail):
+    def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl):
         """Second kick: replace the predicted half of the step by the new rates, then
         check the particle's state. Records the lowest failing id (deterministic)."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
@@ -254,7 +264,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         if ctl[DT] > 0.0:
             ctl[T] += ctl[DT]
             ctl[STEPS] += 1.0
-        if fail[0] != 0:
+        if fail[0] != NO_FAIL:
             fail[1] = int(ctl[STEPS])
             ctl[DONE] = 1.0
             return
@@ -265,7 +275,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             return
         dt = min(ctl[DT_MIN], remaining)
         if dt < ctl[DT_FLOOR] and dt < remaining:
-            fail[0] = 5
+            fail[0] = DT_FAIL
             fail[1] = int(ctl[STEPS])
             ctl[DONE] = 1.0
             dt = 0.0

@@ -5,7 +5,7 @@ parallel; both are compiled from the same bodies."""
 import numba
 import numpy as np
 
-from sph.bodies import DONE, DT_MIN, FROZEN
+from sph.bodies import DT_MIN, FROZEN, DONE
 
 PARALLEL_FROM = 20_000  # particles; below this the serial build is faster on 2 cores
 
@@ -37,20 +37,12 @@ def build(bodies, parallel):
     jit = numba.njit(parallel=parallel)
 
     @jit
-    def sort_by_cell(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                     kind, keys, cell_start, cell_count, grid_f, grid_i):
+    def sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                     keys, cell_start, cell_count, grid_f, grid_i):
+        """Stable sort by cell (ties keep the current order), as the CUDA counting sort."""
         n = pid.size
         for i in numba.prange(n):
             keys[i] = cell_of(i, pos, grid_f, grid_i)
-        order = np.argsort(keys, kind="mergesort")  # stable: ties keep the current order
-        tmp = np.empty(n)
-        for a in (pos, vel, acc, acc_old):
-            _permute2(a, order, tmp)
-        for a in (m, h, rho, e, p, c, de, de_old, drho, drho_old):
-            _permute(a, order, tmp)
-        _permute(pid, order, np.empty(n, dtype=pid.dtype))
-        _permute(kind, order, np.empty(n, dtype=kind.dtype))
-        _permute(keys, order, np.empty(n, dtype=keys.dtype))
         cell_count[:] = 0
         for i in range(n):
             cell_count[keys[i]] += 1
@@ -58,14 +50,24 @@ def build(bodies, parallel):
         for cell in range(cell_count.size):
             cell_start[cell] = total
             total += cell_count[cell]
+        order = np.argsort(keys, kind="mergesort")
+        tmp = np.empty(n)
+        for a in (pos, vel, acc_old):
+            _permute2(a, order, tmp)
+        for a in (m, h, rho, e, p, c, de_old, drho_old):
+            _permute(a, order, tmp)
+        _permute(pid, order, np.empty(n, dtype=pid.dtype))
+        _permute(kind, order, np.empty(n, dtype=kind.dtype))
 
     @jit
     def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl):
         """Sort, density + EOS, forces and the time-step reduction."""
+        if ctl[DONE] != 0.0:
+            return
         n = pid.size
-        sort_by_cell(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                     kind, keys, cell_start, cell_count, grid_f, grid_i)
+        sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                     keys, cell_start, cell_count, grid_f, grid_i)
         if not continuity:
             for i in numba.prange(n):
                 density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
@@ -87,15 +89,15 @@ def build(bodies, parallel):
             if ctl[DONE] != 0.0:
                 break
             for i in numba.prange(n):
-                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl)
+                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl)
             evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl)
             for i in numba.prange(n):
                 codes[i] = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
-                                   drho_old, kind, ctl, fail)
+                                   drho_old, kind, ctl)
             for i in range(n):
-                if codes[i] != 0 and (fail[0] == 0 or codes[i] < fail[0]):
-                    fail[0] = codes[i]
+                if codes[i] != 0:
+                    fail[0] = min(fail[0], codes[i])
             finish(ctl, fail)
 
     @jit
@@ -111,31 +113,36 @@ def build(bodies, parallel):
 class CpuBackend:
     name = "cpu"
 
-    def __init__(self, bodies, n):
+    def __init__(self, bodies, n, state_names):
         self.parallel = n >= PARALLEL_FROM
+        self.names = state_names
         self.device = f"cpu ({numba.config.NUMBA_NUM_THREADS} threads, {'parallel' if self.parallel else 'serial'})"
         self._init, self._run = build(bodies, self.parallel)
 
-    def to_device(self, arrays):
-        return {k: np.array(v, copy=True) for k, v in arrays.items()}
+    def load(self, host):
+        self.s = {k: np.array(v, copy=True) for k, v in host.items()}
 
-    def to_host(self, state, names=None):
-        return {k: np.array(state[k], copy=True) for k in (names or state)}
+    def _args(self):
+        return [self.s[k] for k in self.names]
 
-    def copy(self, state):
-        return self.to_device(state)
+    def init(self):
+        self._init(*self._args())
 
-    def init(self, args):
-        self._init(*args)
+    def run_steps(self, steps):
+        self._run(steps, *self._args())
 
-    def run_steps(self, k, args):
-        self._run(k, *args)
+    def control(self):
+        return self.s["ctl"].copy(), self.s["fail"].copy()
 
-    def control(self, state):
-        return state["ctl"].copy(), state["fail"].copy()
+    def set_control(self, ctl):
+        self.s["ctl"][:] = ctl
 
-    def set_control(self, state, ctl):
-        state["ctl"][:] = ctl
+    def checkpoint(self):
+        return {k: v.copy() for k, v in self.s.items()}
+
+    def fetch(self, names, source=None):
+        source = source or self.s
+        return {k: np.array(source[k], copy=True) for k in names}
 
     def synchronize(self):
         pass

@@ -146,6 +146,7 @@ def initial_state(scene):
     ctl = np.zeros(B.CTL_SIZE)
     ctl[B.T_END] = scene.t_end
     ctl[B.DT_FLOOR] = 1e-9 * scene.t_end
+    ctl[B.DT_MIN] = np.inf
     z = np.zeros
     return {
         "pid": np.arange(n, dtype=np.int64), "pos": np.array(scene.pos, np.float64, copy=True),
@@ -155,7 +156,8 @@ def initial_state(scene):
         "de": z(n), "de_old": z(n), "drho": z(n), "drho_old": z(n),
         "kind": np.where(frozen, B.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
-        "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl, "fail": z(2, np.int64)}
+        "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
+        "fail": np.array([B.NO_FAIL, 0], dtype=np.int64)}
 
 
 _BODIES = {}
@@ -190,7 +192,7 @@ def make_backend(name, scene):
         from sph.cuda import CudaBackend
         return CudaBackend(compiled_bodies(scene), scene.n)
     from sph.cpu import CpuBackend
-    return CpuBackend(compiled_bodies(scene), scene.n)
+    return CpuBackend(compiled_bodies(scene), scene.n, STATE)
 
 
 OUTPUT = ("pid", "pos", "vel", "rho", "e", "m", "h", "kind")
@@ -210,44 +212,43 @@ def run(scene, backend="auto", check_every=64, snapshots=0):
     start = time.perf_counter()
     warm = dict(host, ctl=host["ctl"].copy())
     warm["ctl"][B.T_END] = 1e-6 * scene.t_end  # a throw-away step that compiles every kernel
-    warm = be.to_device(warm)
-    be.init([warm[k] for k in STATE])
-    be.run_steps(1, [warm[k] for k in STATE])
+    be.load(warm)
+    be.init()
+    be.run_steps(1)
     be.synchronize()
     compile_s = time.perf_counter() - start
 
-    state = be.to_device(host)
-    args = [state[k] for k in STATE]
+    be.load(host)
     targets = [scene.t_end * (k + 1) / (snapshots + 1) for k in range(snapshots)] + [scene.t_end]
     frames = []
     start = time.perf_counter()
-    be.init(args)
-    good = be.copy(state)
+    be.init()
+    good = be.checkpoint()
     for target in targets:
-        ctl, _ = be.control(state)
+        ctl, _ = be.control()
         ctl[B.T_END], ctl[B.DONE] = target, 0.0
         ctl[B.DT] = min(ctl[B.DT_MIN], target - ctl[B.T])
-        be.set_control(state, ctl)
+        be.set_control(ctl)
         while True:
-            be.run_steps(check_every, args)
-            ctl, fail = be.control(state)
-            if fail[0] != 0:
-                raise _failure(fail, ctl, host, be.to_host(good, OUTPUT + ("ctl",)))
-            good = be.copy(state)
+            be.run_steps(check_every)
+            ctl, fail = be.control()
+            if fail[0] != B.NO_FAIL:
+                raise _failure(fail, ctl, host, be.fetch(OUTPUT + ("ctl",), good))
             if ctl[B.DONE] != 0.0:
                 break
+            good = be.checkpoint()
         if target < scene.t_end:
-            frames.append(dict(_sorted(be.to_host(state, OUTPUT)), t=float(ctl[B.T])))
+            frames.append(dict(_sorted(be.fetch(OUTPUT)), t=float(ctl[B.T])))
     be.synchronize()
     wall = time.perf_counter() - start
-    return {"state": _sorted(be.to_host(state, OUTPUT)), "t": float(ctl[B.T]),
+    return {"state": _sorted(be.fetch(OUTPUT)), "t": float(ctl[B.T]),
             "steps": int(ctl[B.STEPS]), "wall_s": wall, "compile_s": compile_s,
             "backend": be.name, "device": be.device, "frames": frames}
 
 
 def _failure(fail, ctl, host, good):
     code = int(fail[0])
-    if code == 5:
+    if code == B.DT_FAIL:
         what = f"time step collapsed below {host['ctl'][B.DT_FLOOR]:.3g}"
     else:
         what = f"non-finite or non-positive {B.FIELDS[code % 8 - 1]} of particle {code // 8}"

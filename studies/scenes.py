@@ -5,6 +5,12 @@ Riemann problems get equal-mass particles on a regular lattice per side: the par
 mass is the total mass over `n`, spacing m / rho per side, left particles at
 x0 - k dx_L and right ones at x0 + k dx_R (k = 1, 2, ...), exactly the seed article's
 layout. The density wave gets equal masses placed by inverting its cumulative mass.
+The smoothing length is uniform: the scene's `h`, or `eta` times the coarsest initial
+spacing (the default 4/3 is the seed's h / dx on its coarse side). A per-particle h that
+follows the local spacing is not offered: with equal masses h then jumps by the density
+ratio at the contact, and without adaptive h and its grad-h terms the pressure there
+does not balance (Sod at 720 particles: L1(rho) 3.3e-2 with h = 1.5 dx per side against
+5.5e-3 with h = 1.5 dx_max).
 Transmissive problem ends become `buffer` ends: frozen particles continuing the lattice
 for two kernel supports, so the fluid sees the undisturbed state (exact as long as no
 wave reaches the end, which the catalog's domains ensure).
@@ -22,7 +28,7 @@ from studies import problems
 from studies.errors import InputError
 
 CATALOG = Path(__file__).parent / "scenes"
-DEFAULTS = {"n": 400, "h": None, "eta": 1.5, "kernel": "cubic", "boundary": None,
+DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary": None,
             "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
             "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25}
 SCENE_BOUNDARIES = ("free", "buffer", "periodic", "walls")
@@ -113,9 +119,9 @@ def _lattice(problem, method):
     if nl < 1 or nr < 1:
         raise InputError(f"n = {method['n']}: too few particles for both sides of the jump")
     buffer = method["boundary"] == "buffer"
-    h_max = method["h"] or method["eta"] * max(dxl, dxr)
-    extra_l = math.ceil(2 * SUPPORT * h_max / dxl) if buffer else 0
-    extra_r = math.ceil(2 * SUPPORT * h_max / dxr) if buffer else 0
+    h = method["h"] or method["eta"] * max(dxl, dxr)
+    extra_l = math.ceil(2 * SUPPORT * h / dxl) if buffer else 0
+    extra_r = math.ceil(2 * SUPPORT * h / dxr) if buffer else 0
     kl = np.arange(nl + extra_l, 0, -1)
     kr = np.arange(1, nr + extra_r + 1)
     x = np.concatenate([x0 - kl * dxl, x0 + kr * dxr])
@@ -151,7 +157,7 @@ def build(problem, method, name=None):
         left = x < problem.x0
         for q, k in ((rho, 0), (v, 1), (p, 2)):
             q[:] = np.where(left, problem.left[k], problem.right[k])
-    h = np.full(x.size, float(method["h"])) if method["h"] else method["eta"] * spacing
+    h = np.full(x.size, float(method["h"]) if method["h"] else method["eta"] * float(spacing.max()))
     boundary = {"buffer": "free"}.get(method["boundary"], method["boundary"])
     return Scene(pos=x[None, :], vel=v[None, :], rho=rho, e=p / ((problem.gamma - 1.0) * rho),
                  m=np.full(x.size, mass), h=h, gamma=problem.gamma, t_end=problem.t_end,

@@ -1,0 +1,285 @@
+"""CUDA backend: the bodies as one-thread-per-particle kernels (numba-cuda), with a
+deterministic counting sort by cell and the time step reduced on the device.
+
+No host round trip per step: the host launches `check_every` steps, then reads the
+control values once. Sums over neighbours are gathers in a fixed order (cells in order,
+particles in a cell by their previous index), so results do not depend on scheduling;
+the only atomics are counts and minima, which are order-independent."""
+import math
+
+import numpy as np
+from numba import config, cuda
+
+from sph.bodies import DONE, DT_MIN, FROZEN, PERMUTED
+
+THREADS = 128
+SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
+
+
+def _device(body):
+    """A body as the kernels call it. Under the simulator kernels are Python and hand
+    the bodies wrapped arrays, so the body (a numba function) gets the numpy arrays
+    inside: it then runs as CPU code, and what the simulator tests is everything around
+    it (sort, scan, reductions, control). The PTX build tests compile the bodies."""
+    if not config.ENABLE_CUDASIM:
+        return body
+
+    def call(*args):
+        return body(*(getattr(a, "_ary", a) for a in args))
+
+    return call
+
+
+def _blocks(n, threads=THREADS):
+    return (n + threads - 1) // threads
+
+
+@cuda.jit
+def _count(keys, cell_count, ctl):
+    i = cuda.grid(1)
+    if i < keys.size and ctl[DONE] == 0.0:
+        cuda.atomic.add(cell_count, keys[i], 1)
+
+
+@cuda.jit
+def _zero(cell_count, ctl):
+    i = cuda.grid(1)
+    if i < cell_count.size and ctl[DONE] == 0.0:
+        cell_count[i] = 0
+
+
+@cuda.jit
+def _scan(cell_count, cell_start, cursor, ctl):
+    """Exclusive prefix sum of the counts, one block: each thread scans a chunk."""
+    if ctl[DONE] != 0.0:
+        return
+    partial = cuda.shared.array(SCAN_THREADS, dtype=np.int64)
+    t = cuda.threadIdx.x
+    n = cell_count.size
+    chunk = (n + SCAN_THREADS - 1) // SCAN_THREADS
+    lo = min(t * chunk, n)
+    hi = min(lo + chunk, n)
+    s = 0
+    for k in range(lo, hi):
+        s += cell_count[k]
+    partial[t] = s
+    cuda.syncthreads()
+    offset = 1
+    while offset < SCAN_THREADS:
+        v = partial[t - offset] if t >= offset else 0
+        cuda.syncthreads()
+        partial[t] += v
+        cuda.syncthreads()
+        offset *= 2
+    run = partial[t] - s
+    for k in range(lo, hi):
+        cell_start[k] = run
+        cursor[k] = run
+        run += cell_count[k]
+
+
+@cuda.jit
+def _scatter(keys, cursor, order, ctl):
+    i = cuda.grid(1)
+    if i < keys.size and ctl[DONE] == 0.0:
+        order[cuda.atomic.add(cursor, keys[i], 1)] = i
+
+
+@cuda.jit
+def _order_cells(order, cell_start, cell_count, ctl):
+    """Sort each cell's slots by previous index: the atomics above placed them in any
+    order, this makes the permutation the stable sort by cell, on any schedule."""
+    cell = cuda.grid(1)
+    if cell >= cell_count.size or ctl[DONE] != 0.0:
+        return
+    start = cell_start[cell]
+    for a in range(start + 1, start + cell_count[cell]):
+        v = order[a]
+        b = a - 1
+        while b >= start and order[b] > v:
+            order[b + 1] = order[b]
+            b -= 1
+        order[b + 1] = v
+
+
+@cuda.jit
+def _gather(order, ctl, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+            pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+    """Permute every carried array into its spare in one launch (arguments in PERMUTED
+    order, sources then spares)."""
+    k = cuda.grid(1)
+    if k >= order.size or ctl[DONE] != 0.0:
+        return
+    i = order[k]
+    for d in range(pos.shape[0]):
+        pos2[d, k] = pos[d, i]
+        vel2[d, k] = vel[d, i]
+        acc_old2[d, k] = acc_old[d, i]
+    pid2[k] = pid[i]
+    m2[k] = m[i]
+    h2[k] = h[i]
+    rho2[k] = rho[i]
+    e2[k] = e[i]
+    p2[k] = p[i]
+    c2[k] = c[i]
+    de_old2[k] = de_old[i]
+    drho_old2[k] = drho_old[i]
+    kind2[k] = kind[i]
+
+
+@cuda.jit
+def _reduce_dt(dt_i, kind, ctl):
+    """Block minimum of the fluid particles' step limits, then one atomic min per block."""
+    if ctl[DONE] != 0.0:
+        return
+    best = cuda.shared.array(THREADS, dtype=np.float64)
+    i = cuda.grid(1)
+    t = cuda.threadIdx.x
+    best[t] = dt_i[i] if i < dt_i.size and kind[i] != FROZEN else math.inf
+    cuda.syncthreads()
+    width = THREADS // 2
+    while width > 0:
+        if t < width:
+            best[t] = min(best[t], best[t + width])
+        cuda.syncthreads()
+        width //= 2
+    if t == 0:
+        cuda.atomic.min(ctl, DT_MIN, best[0])
+
+
+def _build(bodies):
+    cell_of = _device(bodies["cell_of"])
+    density = _device(bodies["density"])
+    forces = _device(bodies["forces"])
+    advance = _device(bodies["advance"])
+    correct = _device(bodies["correct"])
+    finish = _device(bodies["finish"])
+
+    @cuda.jit
+    def k_keys(pos, keys, grid_f, grid_i, ctl):
+        i = cuda.grid(1)
+        if i < keys.size and ctl[DONE] == 0.0:
+            keys[i] = cell_of(i, pos, grid_f, grid_i)
+
+    @cuda.jit
+    def k_density(pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl):
+        i = cuda.grid(1)
+        if i < m.size:
+            density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
+
+    @cuda.jit
+    def k_forces(pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
+                 grid_f, grid_i, ctl):
+        i = cuda.grid(1)
+        if i < m.size:
+            forces(i, pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
+                   grid_f, grid_i, ctl)
+
+    @cuda.jit
+    def k_advance(pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl):
+        i = cuda.grid(1)
+        if i < rho.size:
+            advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl)
+
+    @cuda.jit
+    def k_correct(pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl, fail):
+        i = cuda.grid(1)
+        if i < rho.size:
+            code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
+                           kind, ctl)
+            if code != 0:
+                cuda.atomic.min(fail, 0, code)
+
+    @cuda.jit
+    def k_finish(ctl, fail):
+        if cuda.grid(1) == 0:
+            finish(ctl, fail)
+            ctl[DT_MIN] = math.inf
+
+    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish
+
+
+class CudaBackend:
+    name = "cuda"
+
+    def __init__(self, bodies, n):
+        self.n = n
+        self.continuity = bodies["continuity"]
+        (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
+         self.k_finish) = _build(bodies)
+        dev = cuda.get_current_device()
+        name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name
+        name = name.decode() if isinstance(name, bytes) else str(name)
+        cc = dev.compute_capability
+        self.device = f"{name} (cc {cc[0]}.{cc[1]})"
+
+    def load(self, host):
+        host = dict(host)
+        host["ctl"] = host["ctl"].copy()
+        host["ctl"][DT_MIN] = math.inf
+        self.s = {k: cuda.to_device(v) for k, v in host.items()}
+        self.spare = {k: cuda.device_array_like(self.s[k]) for k in PERMUTED}
+        self.order = cuda.device_array(self.n, dtype=np.int64)
+        self.cursor = cuda.device_array_like(self.s["cell_start"])
+
+    def _sort(self):
+        s, n, b = self.s, self.n, _blocks(self.n)
+        ncell = s["cell_count"].size
+        self.k_keys[b, THREADS](s["pos"], s["keys"], s["grid_f"], s["grid_i"], s["ctl"])
+        _zero[_blocks(ncell), THREADS](s["cell_count"], s["ctl"])
+        _count[b, THREADS](s["keys"], s["cell_count"], s["ctl"])
+        _scan[1, SCAN_THREADS](s["cell_count"], s["cell_start"], self.cursor, s["ctl"])
+        _scatter[b, THREADS](s["keys"], self.cursor, self.order, s["ctl"])
+        _order_cells[_blocks(ncell), THREADS](self.order, s["cell_start"], s["cell_count"], s["ctl"])
+        _gather[b, THREADS](self.order, s["ctl"], *[s[k] for k in PERMUTED],
+                            *[self.spare[k] for k in PERMUTED])
+        for k in PERMUTED:
+            s[k], self.spare[k] = self.spare[k], s[k]
+
+    def _evaluate(self):
+        s, b = self.s, _blocks(self.n)
+        self._sort()
+        if not self.continuity:
+            self.k_density[b, THREADS](s["pos"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
+                                       s["kind"], s["cell_start"], s["cell_count"], s["grid_f"],
+                                       s["grid_i"], s["ctl"])
+        self.k_forces[b, THREADS](s["pos"], s["vel"], s["m"], s["h"], s["rho"], s["p"], s["c"],
+                                  s["kind"], s["acc"], s["de"], s["drho"], s["dt_i"], s["cell_start"],
+                                  s["cell_count"], s["grid_f"], s["grid_i"], s["ctl"])
+        _reduce_dt[b, THREADS](s["dt_i"], s["kind"], s["ctl"])
+
+    def init(self):
+        self._evaluate()
+        self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
+
+    def run_steps(self, steps):
+        s, b = self.s, _blocks(self.n)
+        for _ in range(steps):
+            self.k_advance[b, THREADS](s["pos"], s["vel"], s["acc"], s["acc_old"], s["rho"], s["e"],
+                                       s["p"], s["c"], s["de"], s["de_old"], s["drho"], s["drho_old"],
+                                       s["kind"], s["grid_f"], s["ctl"])
+            self._evaluate()
+            self.k_correct[b, THREADS](s["pid"], s["pos"], s["vel"], s["acc"], s["acc_old"], s["rho"],
+                                       s["e"], s["p"], s["c"], s["de"], s["de_old"], s["drho"],
+                                       s["drho_old"], s["kind"], s["ctl"], s["fail"])
+            self.k_finish[1, 1](s["ctl"], s["fail"])
+
+    def control(self):
+        return self.s["ctl"].copy_to_host(), self.s["fail"].copy_to_host()
+
+    def set_control(self, ctl):
+        self.s["ctl"].copy_to_device(np.ascontiguousarray(ctl))
+
+    def checkpoint(self):
+        copy = {}
+        for k, v in self.s.items():
+            copy[k] = cuda.device_array_like(v)
+            copy[k].copy_to_device(v)
+        return copy
+
+    def fetch(self, names, source=None):
+        source = source or self.s
+        return {k: source[k].copy_to_host() for k in names}
+
+    def synchronize(self):
+        cuda.synchronize()
