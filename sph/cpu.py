@@ -1,14 +1,12 @@
 """CPU backend: the bodies in numba `prange` loops, the whole time loop compiled.
 
-Small scenes run serial code (a parallel region costs more than their work), large ones
-parallel; both are compiled from the same bodies."""
+Parallel even for small scenes: on the 2-core CI machine the seed scene (800
+particles, 306 steps) takes 0.079 s parallel against 0.21 s serial (median of 5, numba's
+default threading layer; OMP_WAIT_POLICY=passive and the workqueue layer were slower)."""
 import numba
 import numpy as np
 
 from sph.bodies import DT_MIN, FROZEN, DONE
-
-PARALLEL_FROM = 20_000  # particles; below this the serial build is faster on 2 cores
-
 
 @numba.njit
 def _permute(a, order, tmp):
@@ -25,7 +23,7 @@ def _permute2(a, order, tmp):
         a[d, :] = tmp
 
 
-def build(bodies, parallel):
+def build(bodies):
     """Compile (init, run_steps) for one set of bodies."""
     cell_of = bodies["cell_of"]
     density = bodies["density"]
@@ -34,7 +32,7 @@ def build(bodies, parallel):
     correct = bodies["correct"]
     finish = bodies["finish"]
     continuity = bodies["continuity"]
-    jit = numba.njit(parallel=parallel)
+    jit = numba.njit(parallel=True)
 
     @jit
     def sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
@@ -100,7 +98,7 @@ def build(bodies, parallel):
                     fail[0] = min(fail[0], codes[i])
             finish(ctl, fail)
 
-    @jit
+    @numba.njit
     def init(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
              kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail):
         evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
@@ -114,10 +112,11 @@ class CpuBackend:
     name = "cpu"
 
     def __init__(self, bodies, n, state_names):
-        self.parallel = n >= PARALLEL_FROM
         self.names = state_names
-        self.device = f"cpu ({numba.config.NUMBA_NUM_THREADS} threads, {'parallel' if self.parallel else 'serial'})"
-        self._init, self._run = build(bodies, self.parallel)
+        self.device = f"cpu ({numba.config.NUMBA_NUM_THREADS} threads)"
+        if "cpu" not in bodies:  # compiled once per scene specification, reused by later runs
+            bodies["cpu"] = build(bodies)
+        self._init, self._run = bodies["cpu"]
 
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}

@@ -205,8 +205,10 @@ class CudaBackend:
     def __init__(self, bodies, n):
         self.n = n
         self.continuity = bodies["continuity"]
+        if "cuda" not in bodies:  # compiled once per scene specification, reused by later runs
+            bodies["cuda"] = _build(bodies)
         (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
-         self.k_finish) = _build(bodies)
+         self.k_finish) = bodies["cuda"]
         dev = cuda.get_current_device()
         name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name
         name = name.decode() if isinstance(name, bytes) else str(name)

@@ -61,8 +61,9 @@ def build_parser():
     ref.add_argument("--cfl", type=float, default=0.9)
     _output_args(ref)
     ref.set_defaults(func=_reference)
-    from studies import run_cli
+    from studies import run_cli, seed
     run_cli.add_parser(sub, _output_args, _report_solution)
+    seed.add_parser(sub)
     bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
     bm.add_argument("problem", nargs="?", default="sod")
     bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])

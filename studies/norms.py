@@ -27,3 +27,19 @@ def errors(solution, problem, window=None):
 def format_l1(errs, window):
     cols = "  ".join(f"{q}={errs['L1'][q]:.4e}" for q in FIELDS)
     return f"L1 on [{window[0]:g}, {window[1]:g}]: {cols}"
+
+
+def contact_oscillation(solution, problem, half_width=0.1):
+    """Excess total variation of rho around the contact: TV of the particle density in
+    [x_c - w, x_c + w] minus that of the exact solution (the single contact jump), where
+    x_c = x0 + v* t. Zero for a monotone profile; the seed's continuity-density spike
+    shows as a large excess."""
+    from reference import riemann
+
+    star = riemann.star_state(problem.left, problem.right, problem.gamma)
+    xc = problem.x0 + star.v * solution.attrs["t"]
+    x = solution["x"].values
+    inside = (x >= xc - half_width) & (x <= xc + half_width)
+    rho = solution["rho"].values[inside]
+    exact = problem.exact(np.array([xc - half_width, xc + half_width]), solution.attrs["t"])["rho"]
+    return float(np.sum(np.abs(np.diff(rho))) - abs(exact[1] - exact[0]))

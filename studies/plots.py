@@ -25,6 +25,12 @@ def profiles(solutions, problem, path, title=None):
         for k, (label, sol) in enumerate(solutions.items()):
             ax.plot(sol["x"], sol[q], ".", ms=3, color=f"C{k}", label=label, alpha=0.8)
         ax.axvspan(*problem.window, color="0.93", zorder=0)
+        # scale to what lies inside the domain: free-end particles can fly far beyond it
+        shown = [exact[q]] + [s[q].values[(s["x"].values >= lo) & (s["x"].values <= hi)]
+                              for s in solutions.values()]
+        top, bottom = max(np.nanmax(a) for a in shown), min(np.nanmin(a) for a in shown)
+        pad = 0.06 * (top - bottom) or 0.05 * abs(top) or 0.05
+        ax.set_ylim(bottom - pad, top + pad)
         ax.set_ylabel(LABELS[q])
         ax.set_xlim(lo, hi)
     for ax in axes[1]:

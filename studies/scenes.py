@@ -32,6 +32,7 @@ DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary"
             "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
             "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25}
 SCENE_BOUNDARIES = ("free", "buffer", "periodic", "walls")
+MIN_PER_SIDE = 8
 _FROM_PROBLEM = {"transmissive": "buffer", "periodic": "periodic", "reflective": "walls"}
 
 
@@ -116,8 +117,10 @@ def _lattice(problem, method):
     mass = (rl * (x0 - a) + rr * (b - x0)) / method["n"]
     dxl, dxr = mass / rl, mass / rr
     nl, nr = round((x0 - a) / dxl), round((b - x0) / dxr)
-    if nl < 1 or nr < 1:
-        raise InputError(f"n = {method['n']}: too few particles for both sides of the jump")
+    if min(nl, nr) < MIN_PER_SIDE:
+        need = math.ceil(method["n"] * MIN_PER_SIDE / min(nl, nr, MIN_PER_SIDE - 0.5))
+        raise InputError(f"n = {method['n']}: gives {nl} + {nr} particles; equal masses need "
+                         f"n >= about {need} for {MIN_PER_SIDE} on each side of the jump")
     buffer = method["boundary"] == "buffer"
     h = method["h"] or method["eta"] * max(dxl, dxr)
     extra_l = math.ceil(2 * SUPPORT * h / dxl) if buffer else 0

@@ -38,6 +38,7 @@ def write_netcdf(dataset, path):
     os.close(fd)
     try:
         dataset.to_netcdf(tmp, engine="h5netcdf")
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; outputs are ordinary files
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

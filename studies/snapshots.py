@@ -1,0 +1,70 @@
+"""Particle snapshots as an XDMF temporal collection (ParaView opens it as a time
+series): one HDF5 file with each frame's positions (a polyvertex cloud) and fields,
+one XML file naming them. Written through temporary files and renamed, so a crash
+leaves no half series.
+
+Written with h5py rather than meshio: meshio's XDMF time-series writer keeps one fixed
+geometry for all steps, and particles move."""
+import os
+from pathlib import Path
+import tempfile
+
+import numpy as np
+
+FIELDS = ("rho", "v", "p", "e", "m", "h")
+
+
+def _frame_fields(frame, gamma):
+    fluid = frame["kind"] == 0
+    rho, e = frame["rho"][fluid], frame["e"][fluid]
+    return frame["pos"][:, fluid], {"rho": rho, "v": frame["vel"][0][fluid], "e": e,
+                                    "p": (gamma - 1.0) * rho * e, "m": frame["m"][fluid],
+                                    "h": frame["h"][fluid]}
+
+
+def write_xdmf(frames, problem, out):
+    """Write frames (engine states with a `t`) next to `out` as NAME.xdmf + NAME.h5."""
+    import h5py
+
+    out = Path(out)
+    xdmf, h5 = out.with_suffix(".xdmf"), out.with_suffix(".h5")
+    grids = []
+    fd, tmp_h5 = tempfile.mkstemp(dir=out.parent, suffix=".h5.tmp")
+    os.close(fd)
+    try:
+        with h5py.File(tmp_h5, "w") as f:
+            for k, frame in enumerate(frames):
+                pos, fields = _frame_fields(frame, problem.gamma)
+                n = pos.shape[1]
+                points = np.zeros((n, 3))
+                points[:, :pos.shape[0]] = pos.T
+                f[f"f{k}/points"] = points
+                f[f"f{k}/cells"] = np.arange(n, dtype=np.int64)
+                attrs = []
+                for name in FIELDS:
+                    f[f"f{k}/{name}"] = fields[name]
+                    attrs.append(
+                        f'<Attribute Name="{name}" AttributeType="Scalar" Center="Node">'
+                        f'<DataItem DataType="Float" Precision="8" Dimensions="{n}" Format="HDF">'
+                        f'{h5.name}:/f{k}/{name}</DataItem></Attribute>')
+                grids.append(
+                    f'<Grid Name="particles"><Time Value="{frame["t"]:.17g}"/>'
+                    f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}">'
+                    f'<DataItem DataType="Int" Precision="8" Dimensions="{n}" Format="HDF">'
+                    f'{h5.name}:/f{k}/cells</DataItem></Topology>'
+                    f'<Geometry GeometryType="XYZ"><DataItem DataType="Float" Precision="8" '
+                    f'Dimensions="{n} 3" Format="HDF">{h5.name}:/f{k}/points</DataItem></Geometry>'
+                    + "".join(attrs) + "</Grid>")
+        text = ('<?xml version="1.0"?>\n<Xdmf Version="3.0"><Domain>'
+                '<Grid Name="TimeSeries" GridType="Collection" CollectionType="Temporal">\n'
+                + "\n".join(grids) + "\n</Grid></Domain></Xdmf>\n")
+        fd, tmp_xml = tempfile.mkstemp(dir=out.parent, suffix=".xdmf.tmp")
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        for tmp, final in ((tmp_h5, h5), (tmp_xml, xdmf)):
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, final)
+    finally:
+        if os.path.exists(tmp_h5):
+            os.unlink(tmp_h5)
+    return xdmf

@@ -1,0 +1,42 @@
+"""Run a few steps of small scenes on the CPU backend and on the CUDA backend under
+numba's simulator (NUMBA_ENABLE_CUDASIM=1 must be set before numba is imported), and
+print the largest relative difference per field as JSON. Used by test_cuda_simulator."""
+import json
+import sys
+
+import numpy as np
+
+from sph import engine
+from sph.cpu import CpuBackend
+from sph.cuda import CudaBackend
+from studies import scenes
+
+CASES = {
+    "sod-summation": ("sod", {"n": 200}, "summation", 20),
+    "wave-continuity-periodic": ("density-wave", {"n": 100}, "continuity", 10),
+    "walls-summation": ("sod", {"n": 100, "boundary": "walls"}, "summation", 10),
+}
+
+
+def compare(name):
+    problem_name, over, density, steps = CASES[name]
+    problem, method = scenes.method_for(problem_name, over)
+    scene = scenes.build(problem, scenes.with_density(method, density))
+    bodies = engine.compiled_bodies(scene)
+    host = engine.initial_state(scene)
+    out = {}
+    for key, be in (("cpu", CpuBackend(bodies, scene.n, engine.STATE)), ("cuda", CudaBackend(bodies, scene.n))):
+        be.load(host)
+        be.init()
+        be.run_steps(steps)
+        out[key] = engine._sorted(be.fetch(engine.OUTPUT + ("p",)))
+        out[key]["steps"] = int(be.control()[0][5])
+    diff = {k: float(np.max(np.abs(out["cpu"][k] - out["cuda"][k]) / np.maximum(np.abs(out["cpu"][k]), 1e-300)))
+            for k in ("pos", "vel", "rho", "e", "p")}
+    diff["steps"] = [out["cpu"]["steps"], out["cuda"]["steps"]]
+    diff["n"] = scene.n
+    return diff
+
+
+if __name__ == "__main__":
+    print(json.dumps({name: compare(name) for name in sys.argv[1:] or CASES}))

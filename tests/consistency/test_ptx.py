@@ -1,0 +1,64 @@
+"""Every CUDA kernel compiles to PTX for sm_90, for every variant of the terms and
+boundaries: this catches what the simulator lets through (it runs kernels as Python).
+
+No GPU here: device functions ask the current device for its compute capability, so the
+test supplies one (9.0) in its place."""
+import types
+
+import numba.cuda.dispatcher as dispatcher
+import pytest
+from numba import config, cuda, typeof
+
+from sph import cuda as sph_cuda
+from sph import engine
+from studies import scenes
+
+pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
+
+ARGS = {
+    "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
+    "k_density": ("pos", "m", "h", "rho", "e", "p", "c", "kind", "cell_start", "cell_count", "grid_f", "grid_i", "ctl"),
+    "k_forces": ("pos", "vel", "m", "h", "rho", "p", "c", "kind", "acc", "de", "drho", "dt_i",
+                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl"),
+    "k_advance": ("pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho", "drho_old",
+                  "kind", "grid_f", "ctl"),
+    "k_correct": ("pid", "pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
+                  "drho_old", "kind", "ctl", "fail"),
+    "k_finish": ("ctl", "fail"),
+}
+SHARED = {
+    "_count": ("keys", "cell_count", "ctl"), "_zero": ("cell_count", "ctl"),
+    "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl"),
+    "_order_cells": ("keys", "cell_start", "cell_count", "ctl"), "_reduce_dt": ("dt_i", "kind", "ctl"),
+    "_gather": ("keys", "ctl") + sph_cuda.PERMUTED * 2,
+}
+
+
+@pytest.fixture(autouse=True)
+def hopper(monkeypatch):
+    monkeypatch.setattr(dispatcher, "get_current_device", lambda: types.SimpleNamespace(compute_capability=(9, 0)))
+
+
+def _ptx(kernel, names, host):
+    ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(typeof(host[k]) for k in names), cc=(9, 0))
+    assert ".target sm_90" in ptx and ".entry" in ptx or ".visible .entry" in ptx
+    return ptx
+
+
+@pytest.mark.parametrize("density,boundary", [("summation", "buffer"), ("continuity", "periodic"),
+                                              ("summation", "walls")])
+def test_scene_kernels_compile_for_sm90(density, boundary):
+    problem = "density-wave" if boundary == "periodic" else "sod"
+    prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary})
+    scene = scenes.build(prob, scenes.with_density(method, density))
+    host = engine.initial_state(scene)
+    kernels = dict(zip(ARGS, sph_cuda._build(engine.compiled_bodies(scene))))
+    for name, names in ARGS.items():
+        _ptx(kernels[name], names, host)
+
+
+def test_shared_kernels_compile_for_sm90():
+    prob, method = scenes.method_for("sod", {"n": 100})
+    host = engine.initial_state(scenes.build(prob, method))
+    for name, names in SHARED.items():
+        _ptx(getattr(sph_cuda, name), names, host)

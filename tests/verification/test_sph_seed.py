@@ -1,0 +1,65 @@
+"""The seed article's finding, reproduced on the CPU backend, with conservation and
+determinism checks of the engine."""
+import numpy as np
+import pytest
+
+from studies import norms, particles, scenes
+
+
+@pytest.fixture(scope="module")
+def seed_runs():
+    problem, method = scenes.method_for("sod-seed")
+    runs = {d: particles.run_sph(problem, scenes.with_density(method, d), backend="cpu")
+            for d in ("summation", "continuity")}
+    return problem, runs
+
+
+def test_seed_scene_is_the_article_layout():
+    problem, method = scenes.method_for("sod-seed")
+    scene = scenes.build(problem, method)
+    x = scene.pos[0]
+    assert scene.n == 800 and np.sum(x < 0) == 640 and np.sum(x > 0) == 160
+    assert np.allclose(np.diff(x[:640]), 0.001875) and np.allclose(np.diff(x[640:]), 0.0075)
+    assert x[0] == pytest.approx(-1.2) and x[-1] == pytest.approx(1.2)
+    assert np.all(scene.h == 0.01) and np.allclose(scene.m, 0.001875)
+    assert scene.gamma == pytest.approx(5 / 3) and scene.t_end == 0.2
+
+
+def test_summation_density_is_accurate_and_clean(seed_runs):
+    problem, runs = seed_runs
+    sol, result = runs["summation"]
+    assert result["t"] == pytest.approx(0.2, rel=1e-12)
+    # a peer Python SPH framework with the same physics gets 6.0e-3
+    assert norms.errors(sol, problem)["L1"]["rho"] <= 7e-3
+
+
+def test_continuity_density_oscillates_at_the_initial_jump(seed_runs):
+    problem, runs = seed_runs
+    smooth = norms.contact_oscillation(runs["summation"][0], problem)
+    rough = norms.contact_oscillation(runs["continuity"][0], problem)
+    assert rough >= 3 * smooth and rough > 0.2, (smooth, rough)
+
+
+def test_conservation(seed_runs):
+    _, runs = seed_runs
+    for sol, _ in runs.values():
+        assert sol.attrs["mass_drift"] == 0.0
+        assert abs(sol.attrs["momentum_drift"]) < 1e-13
+        assert abs(sol.attrs["energy_drift"]) < 1e-4  # kick-drift-kick: 6e-6 measured
+
+
+def test_momentum_conserved_to_round_off_with_periodic_boundaries():
+    problem, method = scenes.method_for("density-wave", {"n": 100})
+    for density in ("summation", "continuity"):
+        sol, _ = particles.run_sph(problem, scenes.with_density(method, density), backend="cpu")
+        assert abs(sol.attrs["momentum_drift"]) < 1e-14
+        assert abs(sol.attrs["energy_drift"]) < 1e-8
+
+
+def test_runs_are_bit_identical(seed_runs, tmp_path):
+    problem, runs = seed_runs
+    problem, method = scenes.method_for("sod-seed")
+    again, _ = particles.run_sph(problem, scenes.with_density(method, "summation"), backend="cpu")
+    first = runs["summation"][0]
+    for q in ("x", "rho", "v", "p", "e", "m", "h"):
+        assert np.array_equal(first[q].values, again[q].values)
