@@ -3,7 +3,7 @@
 The time loop runs on the backend's device; the host looks at the control values only
 every `check_every` steps (to stop at t_end or on a failure), keeping the state at each
 look as the last good one. A failure raises `SimulationError` carrying that state."""
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import math
 import time
 
@@ -57,7 +57,6 @@ class Scene:
     cfl_force: float = 0.25
     frozen: np.ndarray = None
     name: str = "scene"
-    extra: dict = field(default_factory=dict)
 
     @property
     def dim(self):
@@ -66,10 +65,6 @@ class Scene:
     @property
     def n(self):
         return self.pos.shape[1]
-
-    @property
-    def density(self):
-        return next(t for t in self.terms if t in DENSITY_TERMS).split("-")[0]
 
     def validate(self):
         def bad(name, value, why):

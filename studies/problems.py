@@ -67,13 +67,6 @@ class Problem:
         rho = w["rho0"] * (1.0 + w["amplitude"] * np.sin(phase))
         return np.array([rho, np.full_like(x, w["v"]), np.full_like(x, w["p"])])
 
-    def max_signal_speed(self):
-        if self.kind == "riemann":
-            return riemann.max_signal_speed(self.left, self.right, self.gamma)
-        w = self.wave
-        rho_min = w["rho0"] * (1.0 - abs(w["amplitude"]))
-        return abs(w["v"]) + math.sqrt(self.gamma * w["p"] / rho_min)
-
 
 def _number(data, key, where, positive=False, nonneg=False):
     if key not in data:

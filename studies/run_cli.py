@@ -47,7 +47,7 @@ def _run(args, report):
             write_netcdf(last.assign_attrs(status=f"failed: {err}"), args.out)
             print(f"wrote the last good state (t = {err.t:.6g}) to {args.out}")
         raise FloatingPointError(str(err)) from None
-    density = next(t for t in method["terms"] if t.endswith("-density")).split("-")[0]
+    density = scenes.density_of(method)
     print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
     report(sol, problem, args, f"sph {density}, {sol.attrs['n_fluid']} particles")
     if args.snapshots:

@@ -15,7 +15,6 @@ Transmissive problem ends become `buffer` ends: frozen particles continuing the 
 for two kernel supports, so the fluid sees the undisturbed state (exact as long as no
 wave reaches the end, which the catalog's domains ensure).
 """
-import json
 import math
 from pathlib import Path
 import tomllib
@@ -73,6 +72,11 @@ def with_density(method, density):
         raise InputError(f"density = {density!r}: must be summation or continuity")
     terms = [t for t in method["terms"] if t not in DENSITY_TERMS]
     return dict(method, terms=[term] + terms)
+
+
+def density_of(method):
+    """summation or continuity: the method's density term."""
+    return next(t for t in method["terms"] if t in DENSITY_TERMS).split("-")[0]
 
 
 def parse_set(pairs):
@@ -169,6 +173,3 @@ def build(problem, method, name=None):
                  eps=float(method["eps"]), cfl=float(method["cfl"]),
                  cfl_force=float(method["cfl_force"]), frozen=frozen, name=name or problem.name)
 
-
-def describe(method):
-    return json.loads(json.dumps(method))
