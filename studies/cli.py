@@ -18,7 +18,8 @@ def _report_solution(sol, problem, args, label):
     print(norms.format_l1(errs, problem.window))
     if args.plot:
         from studies import plots
-        path = plots.profiles({label: sol}, problem, args.plot)
+        path = plots.profiles({label: plots.solution_profile(sol)}, problem, sol.attrs["t"],
+                              problem.window, args.plot)
         print(f"wrote {path}")
     if args.out:
         from studies.solution import write_netcdf
@@ -61,9 +62,10 @@ def build_parser():
     ref.add_argument("--cfl", type=float, default=0.9)
     _output_args(ref)
     ref.set_defaults(func=_reference)
-    from studies import run_cli, seed
+    from studies import run_cli, seed, study_cli
     run_cli.add_parser(sub, _output_args, _report_solution)
     seed.add_parser(sub)
+    study_cli.add_parsers(sub)
     bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
     bm.add_argument("problem", nargs="?", default="sod")
     bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])

@@ -1,0 +1,122 @@
+"""The study runner: shipped studies at reduced size, netCDF round trip, resume after
+SIGKILL, the Dask executor, and bad study files."""
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from studies import runner, study
+from studies.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+TIMING = ("wall_s",)
+
+
+def reduced(name, resolutions):
+    text = (ROOT / "studies" / f"{name}.toml").read_text()
+    data = tomllib.loads(text)
+    data["sweep"]["resolution"] = resolutions
+    data["repeats"] = 1
+    return study.parse(data, name=name, source=text)
+
+
+def same_results(a, b):
+    """Equal in every variable but the timings, and in the study's provenance."""
+    assert set(a.data_vars) == set(b.data_vars)
+    for v in a.data_vars:
+        if v in TIMING:
+            continue
+        if a[v].dtype.kind in "fc":
+            assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+        else:
+            assert (a[v].values == b[v].values).all(), v
+
+
+@pytest.mark.parametrize("name,resolutions", [("sod_seed", [800]), ("sod_convergence", [100, 200, 400])])
+def test_shipped_studies_run_and_round_trip(tmp_path, name, resolutions):
+    s = reduced(name, resolutions)
+    ds, path = runner.run(s, tmp_path, backend="cpu")
+    back = xr.open_dataset(path, engine="h5netcdf").load()
+    same_results(ds, back)
+    assert np.array_equal(ds.wall_s.values, back.wall_s.values, equal_nan=True)
+    for key, value in ds.attrs.items():
+        assert np.array_equal(np.asarray(back.attrs[key]), np.asarray(value)), key
+    assert list(back.status.dims) == list(s.axes)
+    assert (back.status.values == "ok").all()
+    for attr in ("git_commit", "code_version", "numba", "numba_cuda", "date", "devices", "study_file"):
+        assert back.attrs[attr]
+    # ragged profiles: every case's slice is its own solution
+    idx = {d: 0 for d in back.status.dims}
+    n = int(back.profile_count.isel(idx))
+    assert n > 0 and back.profile_x.size == int(back.profile_count.sum())
+    if name == "sod_convergence":
+        sph = back.L1_rho.sel(solver="sph", density="summation").values
+        assert np.all(np.diff(sph) < 0), sph  # error falls with resolution
+
+
+def test_rerun_skips_finished_cases(tmp_path):
+    s = reduced("sod_convergence", [100, 200])
+    runner.run(s, tmp_path, backend="cpu")
+    stamps = {p: p.stat().st_mtime_ns for p in (tmp_path / "cases").iterdir()}
+    runner.run(s, tmp_path, backend="cpu")
+    assert stamps == {p: p.stat().st_mtime_ns for p in (tmp_path / "cases").iterdir()}
+
+
+def test_sigkill_mid_study_then_rerun_equals_an_uninterrupted_run(tmp_path):
+    spec = tmp_path / "kill.toml"
+    spec.write_text('problem = "sod"\nrepeats = 1\n[sweep]\nsolver = ["godunov", "muscl", "sph"]\n'
+                    'resolution = [100, 200, 400]\ndensity = ["summation"]\n')
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    cmd = [sys.executable, "-m", "studies.cli", "study", str(spec), "--backend", "cpu", "--no-plots"]
+    killed = tmp_path / "killed"
+    proc = subprocess.Popen(cmd + ["--out", str(killed)], env=env, cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while time.time() < deadline and len(list((killed / "cases").glob("*.nc"))) < 3:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    stored = len(list((killed / "cases").glob("*.nc")))
+    assert 3 <= stored < 9, stored  # killed part-way
+    assert not (killed / "kill.nc").exists()
+    subprocess.run(cmd + ["--out", str(killed)], env=env, cwd=ROOT, check=True, capture_output=True)
+    whole = tmp_path / "whole"
+    subprocess.run(cmd + ["--out", str(whole)], env=env, cwd=ROOT, check=True, capture_output=True)
+    a = xr.open_dataset(killed / "kill.nc", engine="h5netcdf").load()
+    b = xr.open_dataset(whole / "kill.nc", engine="h5netcdf").load()
+    same_results(a, b)
+    assert not list(killed.rglob("*.tmp"))
+
+
+def test_dask_local_cluster_equals_the_local_executor(tmp_path):
+    pytest.importorskip("dask.distributed")
+    s = reduced("sod_convergence", [100, 200])
+    local, _ = runner.run(s, tmp_path / "local", backend="cpu")
+    dask, _ = runner.run(s, tmp_path / "dask", backend="cpu", executor="dask", workers=2)
+    same_results(local, dask)
+
+
+@pytest.mark.parametrize("text,field", [
+    ('problem = "sod"\n[sweep]\nsolver = ["sph"]\nresolution = [100]\nflavour = [1]\n', "sweep.flavour"),
+    ('problem = "sod"\n[sweep]\n', "sweep"),
+    ('problem = "sod"\n[sweep]\nsolver = ["sph", "magic"]\nresolution = [100]\n', "sweep.solver = 'magic'"),
+    ('problem = "sod"\n[sweep]\nsolver = ["muscl"]\nresolution = [1]\n', "sweep.resolution = 1"),
+    ('problem = "sod"\nwindow = [-2.0, 0.0]\n[sweep]\nsolver = ["muscl"]\nresolution = [100]\n', "window"),
+    ('problem = "sod"\n[sweep]\nsolver = []\nresolution = [100]\n', "sweep.solver = []"),
+    ('problem = "sod"\ncolour = 1\n[sweep]\nsolver = ["muscl"]\nresolution = [100]\n', "colour"),
+])
+def test_bad_study_files_exit_2_and_write_nothing(tmp_path, capsys, text, field):
+    spec = tmp_path / "bad.toml"
+    spec.write_text(text)
+    out = tmp_path / "out"
+    assert main(["study", str(spec), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert field in err and len(err.splitlines()) == 1, err
+    assert not out.exists()
