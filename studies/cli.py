@@ -62,10 +62,11 @@ def build_parser():
     ref.add_argument("--cfl", type=float, default=0.9)
     _output_args(ref)
     ref.set_defaults(func=_reference)
-    from studies import run_cli, seed, study_cli
+    from studies import report, run_cli, seed, study_cli
     run_cli.add_parser(sub, _output_args, _report_solution)
     seed.add_parser(sub)
     study_cli.add_parsers(sub)
+    report.add_parser(sub)
     bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
     bm.add_argument("problem", nargs="?", default="sod")
     bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])
@@ -78,14 +79,14 @@ def build_parser():
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        args.func(args)
+        code = args.func(args) or 0
     except (InputError, ValueError) as err:  # SceneError and the solvers' input checks too
         print(f"sph-verify: error: {err}", file=sys.stderr)
         return 2
     except FloatingPointError as err:
         print(f"sph-verify: run failed: {err}", file=sys.stderr)
         return 1
-    return 0
+    return code
 
 
 if __name__ == "__main__":

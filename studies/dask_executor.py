@@ -24,7 +24,15 @@ def _pin_gpu_plugin():
     return PinGpu()
 
 
-def run(study, todo, store, backend, progress, scheduler=None, workers=2):
+def _gpu_count():
+    from sph.engine import cuda_available
+    if not cuda_available():
+        return 0
+    from numba import cuda
+    return len(cuda.gpus)
+
+
+def run(study, todo, store, backend, progress, scheduler=None, workers=None):
     from dask.distributed import Client, LocalCluster, as_completed
     from studies import study as S
 
@@ -32,6 +40,8 @@ def run(study, todo, store, backend, progress, scheduler=None, workers=2):
     if scheduler:
         client = Client(scheduler)
     else:
+        if workers is None:
+            workers = _gpu_count() or 2
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None)
         client = Client(cluster)

@@ -87,7 +87,7 @@ class Progress:
         print(f"[{bar}] {self.done}/{self.total} {state}  {text}", file=self.stream, flush=True)
 
 
-def run(study, out, backend="auto", executor="local", scheduler=None, workers=2):
+def run(study, out, backend="auto", executor="local", scheduler=None, workers=None):
     """Run every case not yet in the store; return (dataset, path)."""
     out = Path(out)
     store = out / "cases"

@@ -28,7 +28,7 @@ class Study:
     name: str
     problem: object
     axes: dict           # axis name -> list of values, in sweep order
-    sph: dict            # base scene: {"scene": name or file}
+    sph: dict            # base scene: {"scene": name or file} and scene keys to override
     mesh: dict           # base mesh method: flux, limiter, cfl
     window: tuple
     norms: tuple
@@ -87,9 +87,9 @@ def parse(data, name="<study>", source=""):
     if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
         raise InputError(f"repeats = {repeats!r}: must be an integer >= 1")
     sph = dict(data.get("sph", {}))
-    unknown = set(sph) - {"scene"}
+    unknown = set(sph) - {"scene"} - set(scenes.DEFAULTS)
     if unknown:
-        raise InputError(f"sph.{sorted(unknown)[0]}: unknown key (known: scene)")
+        raise InputError(f"sph.{sorted(unknown)[0]}: unknown key (known: scene, {', '.join(scenes.DEFAULTS)})")
     mesh = {"flux": "hllc", "limiter": "mc", "cfl": 0.9, **data.get("mesh", {})}
     unknown = set(mesh) - set(MESH_KEYS)
     if unknown:
@@ -146,7 +146,8 @@ def method_of(study, case, backend="auto"):
     mesh methods are cells, flux, limiter, cfl."""
     solver = case["solver"]
     if solver == "sph":
-        over = {k: v for k, v in case.items() if k in scenes.DEFAULTS and k not in ("n", "terms")}
+        over = {k: v for k, v in study.sph.items() if k != "scene"}
+        over.update({k: v for k, v in case.items() if k in scenes.DEFAULTS and k not in ("n", "terms")})
         over["n"] = case["resolution"]
         _, method = scenes.method_for(study.sph.get("scene", study.problem.name), over)
         if "density" in case:

@@ -10,7 +10,7 @@ def add_parsers(sub):
     st.add_argument("--backend", default="auto", help="auto | cpu | cuda, for the SPH cases")
     st.add_argument("--executor", choices=("local", "dask"), default="local")
     st.add_argument("--scheduler", help="address of a running dask scheduler (with --executor dask)")
-    st.add_argument("--workers", type=int, default=2, help="LocalCluster workers (with --executor dask)")
+    st.add_argument("--workers", type=int, help="LocalCluster workers (default: one per GPU, else 2)")
     st.add_argument("--out", default="study-out", help="folder for the dataset, the case store, the plots")
     st.add_argument("--no-plots", action="store_true")
     st.set_defaults(func=_study)
@@ -28,7 +28,7 @@ def _study(args):
         _require_gpu()
     if args.scheduler and args.executor != "dask":
         raise InputError("--scheduler: needs --executor dask")
-    if args.workers < 1:
+    if args.workers is not None and args.workers < 1:
         raise InputError(f"workers = {args.workers}: must be >= 1")
     s = study.load(args.file)
     ds, path = runner.run(s, args.out, backend=args.backend, executor=args.executor,
