@@ -1,0 +1,26 @@
+"""Full-size convergence of the shipped sod_convergence study (minutes on 2 cores:
+marked slow, run with --runslow). Orders are fitted over all 8 resolutions."""
+from pathlib import Path
+
+import pytest
+
+from studies import runner, study, study_plots
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.slow
+def test_sod_convergence_orders(tmp_path):
+    ds, _ = runner.run(study.load(ROOT / "studies" / "sod_convergence.toml"), tmp_path, backend="cpu")
+    assert (ds.status.values == "ok").all()
+    res = ds.resolution.values
+
+    def order(**sel):
+        return study_plots.fit_order(res, ds.L1_rho.sel(**sel).values)[0]
+
+    # measured on the CI machine: godunov 0.66, muscl 0.85, sph summation 0.80, continuity 0.83
+    assert 0.6 <= order(solver="godunov", density="summation") <= 0.7
+    assert order(solver="muscl", density="summation") >= 0.8
+    assert order(solver="sph", density="summation") >= 0.75
+    assert order(solver="sph", density="continuity") >= 0.75
+    assert float(ds.L1_rho.sel(solver="muscl", resolution=3200, density="summation")) <= 2.0e-4
