@@ -62,11 +62,12 @@ def build_parser():
     ref.add_argument("--cfl", type=float, default=0.9)
     _output_args(ref)
     ref.set_defaults(func=_reference)
-    from studies import report, run_cli, seed, study_cli
+    from studies import bench, report, run_cli, seed, study_cli
     run_cli.add_parser(sub, _output_args, _report_solution)
     seed.add_parser(sub)
     study_cli.add_parsers(sub)
     report.add_parser(sub)
+    bench.add_parser(sub)
     bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
     bm.add_argument("problem", nargs="?", default="sod")
     bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])

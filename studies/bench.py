@@ -1,0 +1,73 @@
+"""`sph-verify bench`: the SPH time loop's speed, as a benchmark (not a test).
+
+For the seed scene and for the Sod-type scene at the particle counts asked for: the
+median, minimum and maximum of the time loop over repeats (JIT excluded), steps,
+seconds per step and particle-steps per second, and the JIT compile time of the first
+run against a cached one. Prints a table and writes a dataset."""
+import platform
+import statistics
+
+import numpy as np
+import xarray as xr
+
+from sph import engine
+from studies import scenes
+from studies.errors import InputError
+
+
+def add_parser(sub):
+    b = sub.add_parser("bench", help="benchmark the SPH time loop (median over repeats)")
+    b.add_argument("--backend", default="auto", help="auto | cpu | cuda")
+    b.add_argument("--n", type=int, nargs="*", default=[],
+                   help="also time the Sod scene at these particle counts")
+    b.add_argument("--repeats", type=int, default=7)
+    b.add_argument("--out", help="write the benchmark dataset here (netCDF)")
+    b.set_defaults(func=run)
+
+
+def _cases(ns):
+    yield "sod-seed", scenes.method_for("sod-seed")
+    for n in ns:
+        if n < 2:
+            raise InputError(f"n = {n}: must be >= 2")
+        yield f"sod n={n}", scenes.method_for("sod", {"n": n})
+
+
+def measure(backend, ns, repeats):
+    if repeats < 1:
+        raise InputError(f"repeats = {repeats}: must be >= 1")
+    rows = []
+    for name, (problem, method) in _cases(ns):
+        scene = scenes.build(problem, method)
+        first = engine.run(scene, backend=backend)
+        walls = [engine.run(scene, backend=backend)["wall_s"] for _ in range(repeats)]
+        cached = engine.run(scene, backend=backend)["compile_s"]
+        median = statistics.median(walls)
+        rows.append({"case": name, "particles": scene.n, "steps": first["steps"], "median_s": median,
+                     "min_s": min(walls), "max_s": max(walls), "s_per_step": median / first["steps"],
+                     "particle_steps_per_s": scene.n * first["steps"] / median,
+                     "compile_first_s": first["compile_s"], "compile_cached_s": cached,
+                     "device": first["device"], "backend": first["backend"]})
+    return rows
+
+
+def dataset(rows, repeats):
+    cases = [r["case"] for r in rows]
+    data = {k: ("case", np.array([r[k] for r in rows])) for k in rows[0] if k not in ("case", "device", "backend")}
+    return xr.Dataset(data, coords={"case": cases},
+                      attrs={"device": rows[0]["device"], "backend": rows[0]["backend"], "repeats": repeats,
+                             "host": platform.node(), "statistic": "time loop, JIT excluded"})
+
+
+def run(args):
+    rows = measure(args.backend, args.n, args.repeats)
+    print(f"backend {rows[0]['backend']} on {rows[0]['device']}; time loop over {args.repeats} repeats")
+    print(f"{'case':14s} {'particles':>9s} {'steps':>6s} {'median s':>9s} {'min s':>9s} {'max s':>9s} "
+          f"{'ms/step':>8s} {'particle-steps/s':>17s} {'JIT s':>6s} {'cached':>8s}")
+    for r in rows:
+        print(f"{r['case']:14s} {r['particles']:9d} {r['steps']:6d} {r['median_s']:9.4f} {r['min_s']:9.4f} "
+              f"{r['max_s']:9.4f} {r['s_per_step'] * 1e3:8.3f} {r['particle_steps_per_s']:17.3e} "
+              f"{r['compile_first_s']:6.2f} {r['compile_cached_s']:8.4f}")
+    if args.out:
+        from studies.solution import write_netcdf
+        print(f"wrote {write_netcdf(dataset(rows, args.repeats), args.out)}")
