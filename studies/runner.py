@@ -77,6 +77,9 @@ class Progress:
     def __init__(self, total, stream=sys.stderr):
         self.total, self.done, self.stream, self.start = total, 0, stream, time.perf_counter()
 
+    def running(self, text):
+        print(f"{'':26s} {self.done + 1}/{self.total} running  {text}", file=self.stream, flush=True)
+
     def step(self, text, skipped=False):
         self.done += 1
         width = 24
@@ -108,6 +111,7 @@ def run(study, out, backend="auto", executor="local", scheduler=None, workers=No
         dask_executor.run(study, todo, store, backend, progress, scheduler=scheduler, workers=workers)
     else:
         for key, case in todo.items():
+            progress.running(S.label(case))
             sol = run_case(study, case, backend)
             write_netcdf(sol, store / f"{key}.nc")
             progress.step(f"{S.label(case)}: {sol.attrs['status']}")

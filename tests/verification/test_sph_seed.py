@@ -2,8 +2,10 @@
 determinism checks of the engine."""
 import numpy as np
 import pytest
+import xarray as xr
 
 from studies import norms, particles, scenes
+from studies.solution import write_netcdf
 
 
 @pytest.fixture(scope="module")
@@ -57,9 +59,11 @@ def test_momentum_conserved_to_round_off_with_periodic_boundaries():
 
 
 def test_runs_are_bit_identical(seed_runs, tmp_path):
-    problem, runs = seed_runs
+    _, runs = seed_runs
     problem, method = scenes.method_for("sod-seed")
     again, _ = particles.run_sph(problem, scenes.with_density(method, "summation"), backend="cpu")
-    first = runs["summation"][0]
+    files = [write_netcdf(s, tmp_path / f"{k}.nc") for k, s in (("a", runs["summation"][0]), ("b", again))]
+    a, b = (xr.open_dataset(f, engine="h5netcdf").load() for f in files)
     for q in ("x", "rho", "v", "p", "e", "m", "h"):
-        assert np.array_equal(first[q].values, again[q].values)
+        assert np.array_equal(a[q].values, b[q].values)
+    assert a.attrs["steps"] == b.attrs["steps"] and a.attrs["t"] == b.attrs["t"]
