@@ -57,6 +57,7 @@ class Scene:
     cfl_force: float = 0.25
     frozen: np.ndarray = None
     name: str = "scene"
+    full_domain_particles: int = 0  # the fluid count without trimming (0: not trimmed)
 
     @property
     def dim(self):

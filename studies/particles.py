@@ -35,7 +35,8 @@ def to_solution(result, problem, method, scene):
                          wall_s=result["wall_s"], steps=result["steps"], problem=problem.name,
                          backend=result["backend"], device=result["device"],
                          compile_s=result["compile_s"], n_particles=int(scene.n),
-                         n_fluid=int(fluid.sum()), **drifts(scene, st))
+                         n_fluid=int(fluid.sum()), full_domain_particles=int(scene.full_domain_particles),
+                         **drifts(scene, st))
 
 
 def run_sph(problem, method, backend="auto", **kw):

@@ -29,7 +29,14 @@ from studies.errors import InputError
 CATALOG = Path(__file__).parent / "scenes"
 DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary": None,
             "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
-            "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25}
+            "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25, "domain": "full"}
+DOMAINS = ("full", "auto")
+# domain = "auto": the particles kept are those that can influence the analysis window by
+# t_end: the window widened by the fastest characteristic speed times t_end, times this
+# factor, plus this many kernel supports. Measured on sod-seed and liu-liu: window L1
+# errors change by < 1e-7 relative with these; even 0.6 and no support stays < 4e-4.
+AUTO_MARGIN = 1.05
+AUTO_SUPPORTS = 1
 SCENE_BOUNDARIES = ("free", "buffer", "periodic", "walls")
 MIN_PER_SIDE = 8
 _FROM_PROBLEM = {"transmissive": "buffer", "periodic": "periodic", "reflective": "walls"}
@@ -90,7 +97,7 @@ def parse_set(pairs):
             raise InputError(f"{key}: unknown scene key (known: {', '.join(DEFAULTS)})")
         if key == "terms":
             out[key] = [t for t in text.split(",") if t]
-        elif key in ("kernel", "boundary"):
+        elif key in ("kernel", "boundary", "domain"):
             out[key] = text
         else:
             try:
@@ -110,12 +117,31 @@ def _check(method):
         raise InputError(f"eta = {method['eta']!r}: must be > 0")
     if method["boundary"] not in SCENE_BOUNDARIES:
         raise InputError(f"boundary = {method['boundary']!r}: must be one of {', '.join(SCENE_BOUNDARIES)}")
+    if method["domain"] not in DOMAINS:
+        raise InputError(f"domain = {method['domain']!r}: must be one of {', '.join(DOMAINS)}")
+    if method["domain"] == "auto" and method["boundary"] in ("periodic", "walls"):
+        raise InputError(f"domain = 'auto': needs free or buffer ends, not boundary = {method['boundary']!r}")
     if not isinstance(method["terms"], list):
         raise InputError(f"terms = {method['terms']!r}: must be a list of term names")
 
 
+def reach(problem, h):
+    """Half-width added to the window by domain = "auto": the fastest characteristic
+    speed |v| + c of the exact solution (or a faster wave front) times t_end, with the
+    AUTO_MARGIN factor, plus AUTO_SUPPORTS kernel supports."""
+    from reference import riemann
+    x = np.linspace(*problem.domain, 20001)
+    s = problem.exact(x, problem.t_end)
+    ok = s["rho"] > 0
+    c_max = np.max(np.abs(s["v"][ok]) + np.sqrt(problem.gamma * s["p"][ok] / s["rho"][ok]))
+    c_max = max(c_max, riemann.max_signal_speed(problem.left, problem.right, problem.gamma))
+    return AUTO_MARGIN * c_max * problem.t_end + AUTO_SUPPORTS * SUPPORT * h
+
+
 def _lattice(problem, method):
-    """Positions, spacings and frozen flags for a Riemann problem."""
+    """Positions, spacings and frozen flags for a Riemann problem, and the particle
+    count of the full domain (the resolution n refers to the full domain, also when
+    domain = "auto" keeps only the particles that matter)."""
     (a, b), x0 = problem.domain, problem.x0
     rl, rr = problem.left[0], problem.right[0]
     mass = (rl * (x0 - a) + rr * (b - x0)) / method["n"]
@@ -125,8 +151,14 @@ def _lattice(problem, method):
         need = math.ceil(method["n"] * MIN_PER_SIDE / min(nl, nr, MIN_PER_SIDE - 0.5))
         raise InputError(f"n = {method['n']}: gives {nl} + {nr} particles; equal masses need "
                          f"n >= about {need} for {MIN_PER_SIDE} on each side of the jump")
-    buffer = method["boundary"] == "buffer"
     h = method["h"] or method["eta"] * max(dxl, dxr)
+    full = nl + nr
+    buffer = method["boundary"] == "buffer"
+    if method["domain"] == "auto":
+        r = reach(problem, h)
+        nl = min(nl, math.floor((x0 - (problem.window[0] - r)) / dxl))
+        nr = min(nr, math.floor((problem.window[1] + r - x0) / dxr))
+        buffer = True  # the cut ends see the undisturbed state, as the waves never get there
     extra_l = math.ceil(2 * SUPPORT * h / dxl) if buffer else 0
     extra_r = math.ceil(2 * SUPPORT * h / dxr) if buffer else 0
     kl = np.arange(nl + extra_l, 0, -1)
@@ -134,7 +166,7 @@ def _lattice(problem, method):
     x = np.concatenate([x0 - kl * dxl, x0 + kr * dxr])
     spacing = np.concatenate([np.full(kl.size, dxl), np.full(kr.size, dxr)])
     frozen = np.concatenate([kl > nl, kr > nr])
-    return x, spacing, frozen, mass
+    return x, spacing, frozen, mass, full
 
 
 def _wave_positions(problem, n):
@@ -154,9 +186,12 @@ def _wave_positions(problem, n):
 def build(problem, method, name=None):
     """The engine Scene for a problem and a method dict."""
     if problem.kind == "riemann":
-        x, spacing, frozen, mass = _lattice(problem, method)
+        x, spacing, frozen, mass, full = _lattice(problem, method)
     else:
+        if method["domain"] == "auto":
+            raise InputError("domain = 'auto': only for Riemann problems (a periodic wave fills its box)")
         x, mass = _wave_positions(problem, method["n"])
+        full = x.size
         frozen = np.zeros(x.size, bool)
         spacing = mass / problem.initial(x)[0]
     rho, v, p = problem.initial(x)
@@ -171,5 +206,6 @@ def build(problem, method, name=None):
                  domain=problem.domain, terms=tuple(method["terms"]), kernel=method["kernel"],
                  boundary=boundary, alpha=float(method["alpha"]), beta=float(method["beta"]),
                  eps=float(method["eps"]), cfl=float(method["cfl"]),
-                 cfl_force=float(method["cfl_force"]), frozen=frozen, name=name or problem.name)
+                 cfl_force=float(method["cfl_force"]), frozen=frozen, name=name or problem.name,
+                 full_domain_particles=full)
 
