@@ -33,10 +33,11 @@ BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2}
 
 
 def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.01,
-                cfl=0.3, cfl_force=0.25):
+                cfl=0.3, cfl_force=0.25, alpha_u=1.0):
     """Compile the bodies for one scene specification; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
     continuity = "continuity-density" in terms
+    conductivity = "artificial-conductivity" in terms
     visc = physics.monaghan_viscosity if "monaghan-viscosity" in terms else physics.no_viscosity
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
@@ -144,13 +145,14 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         c[i] = physics.sound_speed(acc, p[i], g)
 
     @numba.njit
-    def forces(i, pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i,
+    def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
                cell_start, cell_count, grid_f, grid_i, ctl):
         """Momentum and energy equations in Monaghan's symmetric form, the continuity
-        equation where the scene asks for it, and the particle's time-step limit."""
+        equation and artificial conductivity where the scene asks for them, and the
+        particle's time-step limit."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
-        hi, rhoi, pi, ci = h[i], rho[i], p[i], c[i]
+        hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
         pri = pi / (rhoi * rhoi)
         a0 = 0.0
         a1 = 0.0
@@ -188,6 +190,9 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                     a1 -= coef * r1
                     a2 -= coef * r2
                     dei += 0.5 * coef * vr
+                    if conductivity:
+                        dei += m[j] * physics.price_conductivity(ei, e[j], pi, p[j], rhoi, rho[j],
+                                                                 alpha_u) * f * r
                     if continuity:
                         drhoi += m[j] * f * vr
                     vsig = max(vsig, physics.signal_velocity(ci, c[j], vr, r))

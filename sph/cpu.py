@@ -70,7 +70,7 @@ def build(bodies):
             for i in numba.prange(n):
                 density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
         for i in numba.prange(n):
-            forces(i, pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i,
+            forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
                    cell_start, cell_count, grid_f, grid_i, ctl)
         dt_min = np.inf
         for i in range(n):

@@ -168,11 +168,11 @@ def _build(bodies):
             density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
 
     @cuda.jit
-    def k_forces(pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
+    def k_forces(pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
                  grid_f, grid_i, ctl):
         i = cuda.grid(1)
         if i < m.size:
-            forces(i, pos, vel, m, h, rho, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
+            forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
                    grid_f, grid_i, ctl)
 
     @cuda.jit
@@ -245,7 +245,7 @@ class CudaBackend:
             self.k_density[b, THREADS](s["pos"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
                                        s["kind"], s["cell_start"], s["cell_count"], s["grid_f"],
                                        s["grid_i"], s["ctl"])
-        self.k_forces[b, THREADS](s["pos"], s["vel"], s["m"], s["h"], s["rho"], s["p"], s["c"],
+        self.k_forces[b, THREADS](s["pos"], s["vel"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
                                   s["kind"], s["acc"], s["de"], s["drho"], s["dt_i"], s["cell_start"],
                                   s["cell_count"], s["grid_f"], s["grid_i"], s["ctl"])
         _reduce_dt[b, THREADS](s["dt_i"], s["kind"], s["ctl"])

@@ -12,7 +12,8 @@ import numpy as np
 from sph import bodies as B
 from sph.kernels import KERNELS, SUPPORT
 
-TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity")
+TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
+         "artificial-conductivity")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(B.BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -55,6 +56,7 @@ class Scene:
     eps: float = 0.01
     cfl: float = 0.3
     cfl_force: float = 0.25
+    alpha_u: float = 1.0
     frozen: np.ndarray = None
     name: str = "scene"
     full_domain_particles: int = 0  # the fluid count without trimming (0: not trimmed)
@@ -90,7 +92,7 @@ class Scene:
             bad("cfl", self.cfl, "must be in (0, 1]")
         if not 0.0 < self.cfl_force <= 1.0:
             bad("cfl_force", self.cfl_force, "must be in (0, 1]")
-        for name in ("alpha", "beta", "eps"):
+        for name in ("alpha", "beta", "eps", "alpha_u"):
             if not getattr(self, name) >= 0.0:
                 bad(name, getattr(self, name), "must be >= 0")
         if self.kernel not in KERNELS:
@@ -161,11 +163,11 @@ _BODIES = {}
 
 def compiled_bodies(scene):
     key = (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
-           scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force)
+           scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force, scene.alpha_u)
     if key not in _BODIES:
         _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
                                      scene.gamma, scene.alpha, scene.beta, scene.eps, scene.cfl,
-                                     scene.cfl_force)
+                                     scene.cfl_force, scene.alpha_u)
     return _BODIES[key]
 
 

@@ -35,3 +35,13 @@ def signal_velocity(ci, cj, vr, r):
     """Monaghan (1997): c_i + c_j - 3 w_ij with w_ij the approach speed along r_ij."""
     w = vr / r if r > 0.0 else 0.0
     return ci + cj - 3.0 * min(w, 0.0)
+
+
+@numba.njit(inline="always")
+def price_conductivity(ei, ej, pi, pj, rhoi, rhoj, alpha_u):
+    """Price (2008) artificial conductivity: the pair's factor in
+    de_i/dt += m_j * factor * dW/dr, that is alpha_u v_sig (e_i - e_j) / rho_ij with the
+    signal speed sqrt(|p_i - p_j| / rho_ij), which vanishes where pressure is uniform
+    (a contact in equilibrium keeps its jump in e only as long as p jumps with it)."""
+    rho_ij = 0.5 * (rhoi + rhoj)
+    return alpha_u * math.sqrt(abs(pi - pj) / rho_ij) * (ei - ej) / rho_ij

@@ -29,15 +29,27 @@ def format_l1(errs, window):
     return f"L1 on [{window[0]:g}, {window[1]:g}]: {cols}"
 
 
+def _contact(problem, t):
+    from reference import riemann
+    star = riemann.star_state(problem.left, problem.right, problem.gamma)
+    return problem.x0 + star.v * t, star
+
+
+def contact_pressure_blip(solution, problem, half_width=0.05):
+    """Largest |p - p*| / p* over the points within half_width of the contact: the
+    pressure blip standard SPH shows where the initial density jump was."""
+    xc, star = _contact(problem, solution.attrs["t"])
+    x = solution["x"].values
+    near = np.abs(x - xc) <= half_width
+    return float(np.max(np.abs(solution["p"].values[near] - star.p)) / star.p)
+
+
 def contact_oscillation(solution, problem, half_width=0.1):
     """Excess total variation of rho around the contact: TV of the particle density in
     [x_c - w, x_c + w] minus that of the exact solution (the single contact jump), where
     x_c = x0 + v* t. Zero for a monotone profile; the seed's continuity-density spike
     shows as a large excess."""
-    from reference import riemann
-
-    star = riemann.star_state(problem.left, problem.right, problem.gamma)
-    xc = problem.x0 + star.v * solution.attrs["t"]
+    xc, _ = _contact(problem, solution.attrs["t"])
     x = solution["x"].values
     inside = (x >= xc - half_width) & (x <= xc + half_width)
     rho = solution["rho"].values[inside]

@@ -18,7 +18,7 @@ def dcubic(q):
     return np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0)) * 2 / 3
 
 
-def brute_force(scene, boundary):
+def brute_force(scene, boundary, conductivity=False):
     x, v = scene.pos[0], scene.vel[0]
     m, h, e, g = scene.m, scene.h, scene.e, scene.gamma
     a, b = scene.domain
@@ -56,12 +56,17 @@ def brute_force(scene, boundary):
         coef = m[None, :] * (p[:, None] / rho[:, None] ** 2 + p[None, :] / rho[None, :] ** 2 + visc) * f
         acc -= np.sum(coef * d, axis=1)
         de += 0.5 * np.sum(coef * vr, axis=1)
+        if conductivity:  # Price (2008): alpha_u sqrt(|dp| / rho_ij) (e_i - e_j) / rho_ij dW/dr
+            rho_ij = 0.5 * (rho[:, None] + rho[None, :])
+            vsig = np.sqrt(np.abs(p[:, None] - p[None, :]) / rho_ij)
+            de += np.sum(m[None, :] * scene.alpha_u * vsig * (e[:, None] - e[None, :]) / rho_ij * f * rs, axis=1)
     return rho, acc, de
 
 
 @pytest.mark.parametrize("boundary", ["free", "periodic", "walls"])
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_cell_lists_match_all_pairs(boundary, seed):
+@pytest.mark.parametrize("conductivity", [False, True])
+def test_cell_lists_match_all_pairs(boundary, seed, conductivity):
     rng = np.random.default_rng(seed)
     n = 300
     domain = (0.0, 1.0)
@@ -69,12 +74,14 @@ def test_cell_lists_match_all_pairs(boundary, seed):
     h = np.full(n, 0.02) if boundary == "periodic" else rng.uniform(0.01, 0.03, n)
     scene = engine.Scene(pos=x[None, :], vel=rng.normal(0, 1, (1, n)), rho=np.ones(n),
                          e=rng.uniform(0.5, 2.0, n), m=rng.uniform(0.5, 1.5, n) / n, h=h, gamma=1.4,
-                         t_end=1.0, domain=domain, boundary=boundary)
+                         t_end=1.0, domain=domain, boundary=boundary, alpha_u=0.7,
+                         terms=("summation-density", "momentum", "energy", "monaghan-viscosity")
+                         + (("artificial-conductivity",) if conductivity else ()))
     be = CpuBackend(engine.compiled_bodies(scene), n, engine.STATE)
     be.load(engine.initial_state(scene))
     be.init()
     got = engine._sorted(be.fetch(("pid", "rho", "acc", "de")))
-    rho, acc, de = brute_force(scene, boundary)
+    rho, acc, de = brute_force(scene, boundary, conductivity)
     assert np.allclose(got["rho"], rho, rtol=1e-12, atol=0)
     assert np.allclose(got["acc"][0], acc, rtol=1e-12, atol=1e-12 * np.abs(acc).max())
     assert np.allclose(got["de"], de, rtol=1e-12, atol=1e-12 * np.abs(de).max())

@@ -18,7 +18,7 @@ pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a 
 ARGS = {
     "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
     "k_density": ("pos", "m", "h", "rho", "e", "p", "c", "kind", "cell_start", "cell_count", "grid_f", "grid_i", "ctl"),
-    "k_forces": ("pos", "vel", "m", "h", "rho", "p", "c", "kind", "acc", "de", "drho", "dt_i",
+    "k_forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind", "acc", "de", "drho", "dt_i",
                  "cell_start", "cell_count", "grid_f", "grid_i", "ctl"),
     "k_advance": ("pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho", "drho_old",
                   "kind", "grid_f", "ctl"),
@@ -45,11 +45,12 @@ def _ptx(kernel, names, host):
     return ptx
 
 
-@pytest.mark.parametrize("density,boundary", [("summation", "buffer"), ("continuity", "periodic"),
-                                              ("summation", "walls")])
-def test_scene_kernels_compile_for_sm90(density, boundary):
+@pytest.mark.parametrize("density,boundary,extra", [("summation", "buffer", []), ("continuity", "periodic", []),
+                                                    ("summation", "walls", ["artificial-conductivity"])])
+def test_scene_kernels_compile_for_sm90(density, boundary, extra):
     problem = "density-wave" if boundary == "periodic" else "sod"
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary})
+    method["terms"] = method["terms"] + extra
     scene = scenes.build(prob, scenes.with_density(method, density))
     host = engine.initial_state(scene)
     kernels = dict(zip(ARGS, sph_cuda._build(engine.compiled_bodies(scene))))

@@ -67,3 +67,15 @@ def test_runs_are_bit_identical(seed_runs, tmp_path):
     for q in ("x", "rho", "v", "p", "e", "m", "h"):
         assert np.array_equal(a[q].values, b[q].values)
     assert a.attrs["steps"] == b.attrs["steps"] and a.attrs["t"] == b.attrs["t"]
+
+
+def test_artificial_conductivity_removes_most_of_the_pressure_blip(seed_runs):
+    problem, runs = seed_runs
+    _, method = scenes.method_for("sod-seed")
+    with_cond, _ = particles.run_sph(problem, dict(method, terms=method["terms"] + ["artificial-conductivity"]),
+                                     backend="cpu")
+    plain = norms.contact_pressure_blip(runs["summation"][0], problem)
+    cond = norms.contact_pressure_blip(with_cond, problem)
+    # measured: 7.6% of p* without, 1.5% with alpha_u = 1 (Price 2008)
+    assert plain > 0.05 and cond < 0.3 * plain, (plain, cond)
+    assert abs(with_cond.attrs["energy_drift"]) < 1e-4
