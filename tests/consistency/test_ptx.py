@@ -41,7 +41,7 @@ def hopper(monkeypatch):
 
 def _ptx(kernel, names, host):
     ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(typeof(host[k]) for k in names), cc=(9, 0))
-    assert ".target sm_90" in ptx and ".entry" in ptx or ".visible .entry" in ptx
+    assert ".target sm_90" in ptx and ".entry" in ptx
     return ptx
 
 
