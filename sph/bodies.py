@@ -287,4 +287,4 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         ctl[DT] = dt
 
     return {"cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
-            "correct": correct, "finish": finish, "continuity": continuity, "dim": dim}
+            "correct": correct, "finish": finish, "continuity": continuity}

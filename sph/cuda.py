@@ -225,7 +225,7 @@ class CudaBackend:
         self.cursor = cuda.device_array_like(self.s["cell_start"])
 
     def _sort(self):
-        s, n, b = self.s, self.n, _blocks(self.n)
+        s, b = self.s, _blocks(self.n)
         ncell = s["cell_count"].size
         self.k_keys[b, THREADS](s["pos"], s["keys"], s["grid_f"], s["grid_i"], s["ctl"])
         _zero[_blocks(ncell), THREADS](s["cell_count"], s["ctl"])
