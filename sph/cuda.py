@@ -224,47 +224,103 @@ class CudaBackend:
         self.order = cuda.device_array(self.n, dtype=np.int64)
         self.cursor = cuda.device_array_like(self.s["cell_start"])
 
-    def _sort(self):
+    def _phases(self):
+        """The launches of one step, in order, as (name, launch) pairs: what
+        `run_steps` runs and what `profile` times one by one."""
         s, b = self.s, _blocks(self.n)
         ncell = s["cell_count"].size
-        self.k_keys[b, THREADS](s["pos"], s["keys"], s["grid_f"], s["grid_i"], s["ctl"])
-        _zero[_blocks(ncell), THREADS](s["cell_count"], s["ctl"])
-        _count[b, THREADS](s["keys"], s["cell_count"], s["ctl"])
-        _scan[1, SCAN_THREADS](s["cell_count"], s["cell_start"], self.cursor, s["ctl"])
-        _scatter[b, THREADS](s["keys"], self.cursor, self.order, s["ctl"])
-        _order_cells[_blocks(ncell), THREADS](self.order, s["cell_start"], s["cell_count"], s["ctl"])
-        _gather[b, THREADS](self.order, s["ctl"], *[s[k] for k in PERMUTED],
-                            *[self.spare[k] for k in PERMUTED])
-        for k in PERMUTED:
-            s[k], self.spare[k] = self.spare[k], s[k]
 
-    def _evaluate(self):
-        s, b = self.s, _blocks(self.n)
-        self._sort()
-        if not self.continuity:
-            self.k_density[b, THREADS](s["pos"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
-                                       s["kind"], s["cell_start"], s["cell_count"], s["grid_f"],
-                                       s["grid_i"], s["ctl"])
-        self.k_forces[b, THREADS](s["pos"], s["vel"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
-                                  s["kind"], s["acc"], s["de"], s["drho"], s["dt_i"], s["cell_start"],
-                                  s["cell_count"], s["grid_f"], s["grid_i"], s["ctl"])
-        _reduce_dt[b, THREADS](s["dt_i"], s["kind"], s["ctl"])
-
-    def init(self):
-        self._evaluate()
-        self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
-
-    def run_steps(self, steps):
-        s, b = self.s, _blocks(self.n)
-        for _ in range(steps):
+        def advance():
             self.k_advance[b, THREADS](s["pos"], s["vel"], s["acc"], s["acc_old"], s["rho"], s["e"],
                                        s["p"], s["c"], s["de"], s["de_old"], s["drho"], s["drho_old"],
                                        s["kind"], s["grid_f"], s["ctl"])
-            self._evaluate()
+
+        def keys():
+            self.k_keys[b, THREADS](s["pos"], s["keys"], s["grid_f"], s["grid_i"], s["ctl"])
+
+        def count():
+            _zero[_blocks(ncell), THREADS](s["cell_count"], s["ctl"])
+            _count[b, THREADS](s["keys"], s["cell_count"], s["ctl"])
+
+        def scan():
+            _scan[1, SCAN_THREADS](s["cell_count"], s["cell_start"], self.cursor, s["ctl"])
+
+        def scatter():
+            _scatter[b, THREADS](s["keys"], self.cursor, self.order, s["ctl"])
+            _order_cells[_blocks(ncell), THREADS](self.order, s["cell_start"], s["cell_count"], s["ctl"])
+
+        def gather():
+            _gather[b, THREADS](self.order, s["ctl"], *[s[k] for k in PERMUTED],
+                                *[self.spare[k] for k in PERMUTED])
+            for k in PERMUTED:
+                s[k], self.spare[k] = self.spare[k], s[k]
+
+        def density():
+            self.k_density[b, THREADS](s["pos"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
+                                       s["kind"], s["cell_start"], s["cell_count"], s["grid_f"],
+                                       s["grid_i"], s["ctl"])
+
+        def forces():
+            self.k_forces[b, THREADS](s["pos"], s["vel"], s["m"], s["h"], s["rho"], s["e"], s["p"],
+                                      s["c"], s["kind"], s["acc"], s["de"], s["drho"], s["dt_i"],
+                                      s["cell_start"], s["cell_count"], s["grid_f"], s["grid_i"],
+                                      s["ctl"])
+
+        def reduce_dt():
+            _reduce_dt[b, THREADS](s["dt_i"], s["kind"], s["ctl"])
+
+        def correct():
             self.k_correct[b, THREADS](s["pid"], s["pos"], s["vel"], s["acc"], s["acc_old"], s["rho"],
                                        s["e"], s["p"], s["c"], s["de"], s["de_old"], s["drho"],
                                        s["drho_old"], s["kind"], s["ctl"], s["fail"])
+
+        def finish():
             self.k_finish[1, 1](s["ctl"], s["fail"])
+
+        evaluate = [("keys", keys), ("count", count), ("scan", scan), ("scatter", scatter),
+                    ("gather", gather)]
+        if not self.continuity:
+            evaluate.append(("density", density))
+        evaluate += [("forces", forces), ("reduce_dt", reduce_dt)]
+        return evaluate, [("advance", advance)] + evaluate + [("correct", correct), ("finish", finish)]
+
+    def init(self):
+        evaluate, _ = self._phases()
+        for _, launch in evaluate:
+            launch()
+        self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
+
+    def run_steps(self, steps):
+        _, step = self._phases()
+        for _ in range(steps):
+            for _, launch in step:
+                launch()
+
+    def profile(self, steps):
+        """Run `steps` steps with a CUDA event between launches; returns {phase: [ms per
+        step]}. The events themselves cost a little, so whole-step speed is timed apart."""
+        _, step = self._phases()
+        marks = []
+        for _ in range(steps):
+            row = [cuda.event()]
+            row[0].record()
+            for _, launch in step:
+                launch()
+                row.append(cuda.event())
+                row[-1].record()
+            marks.append(row)
+        cuda.synchronize()
+        return {name: [row[k].elapsed_time(row[k + 1]) for row in marks]
+                for k, (name, _) in enumerate(step)}
+
+    def time_steps(self, steps):
+        """Milliseconds for `steps` whole steps, between two CUDA events."""
+        start, stop = cuda.event(), cuda.event()
+        start.record()
+        self.run_steps(steps)
+        stop.record()
+        stop.synchronize()
+        return start.elapsed_time(stop)
 
     def control(self):
         return self.s["ctl"].copy_to_host(), self.s["fail"].copy_to_host()

@@ -21,6 +21,8 @@ def add_parser(sub):
     b.add_argument("--n", type=int, nargs="*", default=[],
                    help="also time the Sod scene at these particle counts")
     b.add_argument("--repeats", type=int, default=7)
+    b.add_argument("--split-n", type=float, nargs="*", default=[1e3, 1e4, 1e5, 1e6, 1e7],
+                   help="CUDA only: particle counts for the per-kernel split of one step")
     b.add_argument("--out", help="write the benchmark dataset here (netCDF)")
     b.set_defaults(func=run)
 
@@ -68,6 +70,13 @@ def run(args):
         print(f"{r['case']:14s} {r['particles']:9d} {r['steps']:6d} {r['median_s']:9.4f} {r['min_s']:9.4f} "
               f"{r['max_s']:9.4f} {r['s_per_step'] * 1e3:8.3f} {r['particle_steps_per_s']:17.3e} "
               f"{r['compile_first_s']:6.2f} {r['compile_cached_s']:8.4f}")
+    ds = dataset(rows, args.repeats)
+    if rows[0]["backend"] == "cuda" and args.split_n:
+        from studies import bench_gpu
+        split = bench_gpu.measure([int(n) for n in args.split_n])
+        bench_gpu.print_table(split)
+        ds = ds.merge(split.rename({k: f"split_{k}" for k in split.data_vars}), combine_attrs="drop_conflicts")
+        ds.attrs.update({f"split_{k}": v for k, v in split.attrs.items()})
     if args.out:
         from studies.solution import write_netcdf
-        print(f"wrote {write_netcdf(dataset(rows, args.repeats), args.out)}")
+        print(f"wrote {write_netcdf(ds, args.out)}")

@@ -1,0 +1,125 @@
+"""The CUDA step split per kernel, against the card's own bandwidth floor.
+
+For a Sod-type scene (free ends, uniform h) at each particle count: the median time of
+a whole step (CUDA events around 20 steps, after warm-up, repeated), the median time of
+each launch group of the step (an event between launches), the bytes each group must
+move (each array it touches read or written once: `BYTES`), and the floor those bytes
+give at the copy bandwidth measured on the same card in the same run."""
+import statistics
+
+import numpy as np
+
+from sph import bodies as B
+from sph import engine
+from studies import scenes
+
+# Arrays each launch group must read and write once per particle and step (1D, so pos,
+# vel, acc are one float64 each; kind is int32). Neighbour re-reads are taken to hit cache.
+BYTES_READ = {
+    "advance": ("pos", "vel", "acc", "e", "de"), "keys": ("pos",), "count": ("keys",),
+    "scan": (), "scatter": ("keys", "order"), "gather": B.PERMUTED + ("order",),
+    "density": ("pos", "m", "h", "e", "kind"),
+    "forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind"),
+    "reduce_dt": ("dt_i", "kind"),
+    "correct": ("pid", "pos", "vel", "acc", "acc_old", "rho", "e", "de", "de_old", "kind"),
+    "finish": ()}
+BYTES_WRITTEN = {
+    "advance": ("pos", "vel", "acc_old", "e", "de_old"), "keys": ("keys",), "count": (),
+    "scan": (), "scatter": ("order",), "gather": B.PERMUTED, "density": ("rho", "p", "c"),
+    "forces": ("acc", "de", "dt_i"), "reduce_dt": (), "correct": ("vel", "e"), "finish": ()}
+SIZE = {"kind": 4}  # every other array holds 8-byte values
+
+
+def bytes_per_particle(phase):
+    return sum(SIZE.get(a, 8) for a in BYTES_READ[phase] + BYTES_WRITTEN[phase])
+
+
+def copy_bandwidth(nbytes=2 << 30, repeats=20):
+    """Device-to-device copy bandwidth in bytes/s, counting bytes read plus written
+    (median of `repeats` copies of an `nbytes` buffer, after one warm-up)."""
+    from numba import cuda
+    n = nbytes // 8
+    a = cuda.to_device(np.random.default_rng(0).random(n))
+    b = cuda.device_array_like(a)
+    b.copy_to_device(a)
+    times = []
+    for _ in range(repeats):
+        start, stop = cuda.event(), cuda.event()
+        start.record()
+        b.copy_to_device(a)
+        stop.record()
+        stop.synchronize()
+        times.append(start.elapsed_time(stop) * 1e-3)
+    return 2 * n * 8 / statistics.median(times)
+
+
+def scene_at(n):
+    problem, method = scenes.method_for("sod", {"n": n})
+    return scenes.build(problem, method)
+
+
+def step_split(n, steps=20, repeats=7, warmup=5):
+    """One row of the table for a Sod scene of about n fluid particles."""
+    from sph.cuda import CudaBackend
+    scene = scene_at(n)
+    host = engine.initial_state(scene)
+    host["ctl"][B.T_END] = 1e30  # time a fixed number of steps; the dt floor stays the scene's
+    be = CudaBackend(engine.compiled_bodies(scene), scene.n)
+    be.load(host)
+    be.init()
+    be.run_steps(warmup)
+    be.synchronize()
+    whole = [be.time_steps(steps) / steps for _ in range(repeats)]
+    split = be.profile(steps)
+    ctl, fail = be.control()
+    if fail[0] != B.NO_FAIL or ctl[B.DONE] != 0.0:
+        raise RuntimeError(f"n = {n}: the timed run stopped (fail code {fail[0]}); its times are void")
+    return {"particles": scene.n, "ms_per_step": statistics.median(whole),
+            "ms_per_step_min": min(whole), "ms_per_step_max": max(whole),
+            "phase_ms": {k: statistics.median(v) for k, v in split.items()},
+            "device": be.device}
+
+
+def measure(ns, steps=20, repeats=7):
+    """The split table for each particle count, with the copy bandwidth and the floors."""
+    bandwidth = copy_bandwidth()
+    rows = [step_split(n, steps, repeats) for n in ns]
+    phases = list(BYTES_READ)
+    per_particle = np.array([bytes_per_particle(k) for k in phases], float)
+    sizes = np.array([r["particles"] for r in rows])
+    ms = np.array([r["ms_per_step"] for r in rows])
+    phase_ms = np.array([[r["phase_ms"].get(k, 0.0) for k in phases] for r in rows])
+    used = phase_ms.sum(axis=0) > 0  # density is absent with continuity density
+    floor_ms = sizes[:, None] * (per_particle * used)[None, :] / bandwidth * 1e3
+    import xarray as xr
+    big = sizes >= 10_000
+    exponent = float(np.polyfit(np.log(sizes[big]), np.log(ms[big]), 1)[0]) if big.sum() >= 2 else np.nan
+    return xr.Dataset(
+        {"ms_per_step": ("size", ms),
+         "ms_per_step_min": ("size", np.array([r["ms_per_step_min"] for r in rows])),
+         "ms_per_step_max": ("size", np.array([r["ms_per_step_max"] for r in rows])),
+         "particle_steps_per_s": ("size", sizes / (ms * 1e-3)),
+         "phase_ms": (("size", "phase"), phase_ms),
+         "phase_bytes_per_particle": ("phase", per_particle),
+         "floor_ms": ("size", floor_ms.sum(axis=1)),
+         "phase_floor_ms": (("size", "phase"), floor_ms),
+         "fraction_of_floor": ("size", floor_ms.sum(axis=1) / ms)},
+        coords={"size": sizes, "phase": phases},
+        attrs={"device": rows[0]["device"], "copy_bandwidth_Bps": bandwidth, "steps_timed": steps,
+               "repeats": repeats, "cost_exponent_1e4_up": exponent,
+               "statistic": "median over repeats of CUDA-event time of `steps_timed` steps; "
+                            "phases: median over steps with an event between launches"})
+
+
+def print_table(ds):
+    print(f"{ds.attrs['device']}: copy bandwidth {ds.attrs['copy_bandwidth_Bps'] / 1e12:.2f} TB/s "
+          f"(read + write); cost exponent over N >= 1e4: {ds.attrs['cost_exponent_1e4_up']:.3f}")
+    phases = [str(p) for p in ds.phase.values]
+    print(f"{'N':>9s} {'ms/step':>9s} {'spread':>13s} {'p-steps/s':>10s} {'floor ms':>9s} {'of floor':>8s}  "
+          + " ".join(f"{p[:8]:>8s}" for p in phases))
+    for k, n in enumerate(ds["size"].values):
+        r = ds.isel(size=k)
+        print(f"{n:9d} {float(r.ms_per_step):9.4f} {float(r.ms_per_step_min):6.4f}-{float(r.ms_per_step_max):6.4f} "
+              f"{float(r.particle_steps_per_s):10.3e} {float(r.floor_ms):9.4f} {float(r.fraction_of_floor):8.1%}  "
+              + " ".join(f"{float(v):8.4f}" for v in r.phase_ms.values))
+    print(f"{'B/particle':>9s} " + " " * 55 + " ".join(f"{int(b):8d}" for b in ds.phase_bytes_per_particle.values))
