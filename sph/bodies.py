@@ -28,6 +28,10 @@ NO_FAIL = 2**62
 DT_FAIL = FIELDS.index("dt") + 1
 # arrays carried through the sort by cell; the rest are recomputed after it
 PERMUTED = ("pid", "pos", "vel", "acc_old", "m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "kind")
+# the whole engine state, in the order the backends pass it
+STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", "de", "de_old",
+         "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
+         "ctl", "fail")
 FROZEN = 1
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2}
 

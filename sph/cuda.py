@@ -10,10 +10,14 @@ import math
 import numpy as np
 from numba import config, cuda
 
-from sph.bodies import DONE, DT_MIN, FROZEN, PERMUTED
+from sph.bodies import DONE, DT_MIN, FROZEN, PERMUTED, STATE
 
 THREADS = 128
 SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
+# scenes up to this many particles run their whole time loop in one block (k_block_loop)
+ONE_BLOCK_MAX = 4096
+# its registers must allow a full block (the simulator's jit takes no launch bounds)
+ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS,)}
 
 
 def _device(body):
@@ -48,11 +52,10 @@ def _zero(cell_count, ctl):
         cell_count[i] = 0
 
 
-@cuda.jit
-def _scan(cell_count, cell_start, cursor, ctl):
-    """Exclusive prefix sum of the counts, one block: each thread scans a chunk."""
-    if ctl[DONE] != 0.0:
-        return
+@cuda.jit(device=True)
+def _block_scan(cell_count, cell_start, cursor):
+    """Exclusive prefix sum of the counts by one block of SCAN_THREADS threads, each
+    scanning a chunk."""
     partial = cuda.shared.array(SCAN_THREADS, dtype=np.int64)
     t = cuda.threadIdx.x
     n = cell_count.size
@@ -79,19 +82,22 @@ def _scan(cell_count, cell_start, cursor, ctl):
 
 
 @cuda.jit
+def _scan(cell_count, cell_start, cursor, ctl):
+    if ctl[DONE] == 0.0:
+        _block_scan(cell_count, cell_start, cursor)
+
+
+@cuda.jit
 def _scatter(keys, cursor, order, ctl):
     i = cuda.grid(1)
     if i < keys.size and ctl[DONE] == 0.0:
         order[cuda.atomic.add(cursor, keys[i], 1)] = i
 
 
-@cuda.jit
-def _order_cells(order, cell_start, cell_count, ctl):
-    """Sort each cell's slots by previous index: the atomics above placed them in any
+@cuda.jit(device=True)
+def _order_cell(order, cell_start, cell_count, cell):
+    """Sort one cell's slots by previous index: the atomic scatter placed them in any
     order, this makes the permutation the stable sort by cell, on any schedule."""
-    cell = cuda.grid(1)
-    if cell >= cell_count.size or ctl[DONE] != 0.0:
-        return
     start = cell_start[cell]
     for a in range(start + 1, start + cell_count[cell]):
         v = order[a]
@@ -103,13 +109,17 @@ def _order_cells(order, cell_start, cell_count, ctl):
 
 
 @cuda.jit
-def _gather(order, ctl, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-            pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
-    """Permute every carried array into its spare in one launch (arguments in PERMUTED
-    order, sources then spares)."""
-    k = cuda.grid(1)
-    if k >= order.size or ctl[DONE] != 0.0:
-        return
+def _order_cells(order, cell_start, cell_count, ctl):
+    cell = cuda.grid(1)
+    if cell < cell_count.size and ctl[DONE] == 0.0:
+        _order_cell(order, cell_start, cell_count, cell)
+
+
+@cuda.jit(device=True)
+def _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+    """Slot k of every carried array's permuted copy (arguments in PERMUTED order,
+    sources then copies)."""
     i = order[k]
     for d in range(pos.shape[0]):
         pos2[d, k] = pos[d, i]
@@ -125,6 +135,53 @@ def _gather(order, ctl, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho
     de_old2[k] = de_old[i]
     drho_old2[k] = drho_old[i]
     kind2[k] = kind[i]
+
+
+@cuda.jit
+def _gather(order, ctl, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+            pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+    """Permute every carried array into its spare in one launch."""
+    k = cuda.grid(1)
+    if k < order.size and ctl[DONE] == 0.0:
+        _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                    pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2)
+
+
+@cuda.jit(device=True)
+def _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+               pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+    for d in range(pos.shape[0]):
+        pos[d, k] = pos2[d, k]
+        vel[d, k] = vel2[d, k]
+        acc_old[d, k] = acc_old2[d, k]
+    pid[k] = pid2[k]
+    m[k] = m2[k]
+    h[k] = h2[k]
+    rho[k] = rho2[k]
+    e[k] = e2[k]
+    p[k] = p2[k]
+    c[k] = c2[k]
+    de_old[k] = de_old2[k]
+    drho_old[k] = drho_old2[k]
+    kind[k] = kind2[k]
+
+
+@cuda.jit(device=True)
+def _block_min(value):
+    """Minimum of `value` over the SCAN_THREADS threads of the block, seen by all."""
+    best = cuda.shared.array(SCAN_THREADS, dtype=np.float64)
+    t = cuda.threadIdx.x
+    best[t] = value
+    cuda.syncthreads()
+    width = SCAN_THREADS // 2
+    while width > 0:
+        if t < width:
+            best[t] = min(best[t], best[t + width])
+        cuda.syncthreads()
+        width //= 2
+    out = best[0]
+    cuda.syncthreads()
+    return out
 
 
 @cuda.jit
@@ -196,7 +253,69 @@ def _build(bodies):
             finish(ctl, fail)
             ctl[DT_MIN] = math.inf
 
-    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish
+    continuity = bodies["continuity"]
+
+    @cuda.jit(**ONE_BLOCK_JIT)
+    def k_block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, order, cursor,
+                     pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+        """The whole time loop for a scene that one block can carry: the same bodies and
+        the same stable sort as the launch-per-phase step, with block barriers between
+        phases instead of launches, so `steps` steps cost one launch."""
+        t, nt, n = cuda.threadIdx.x, cuda.blockDim.x, pid.size
+        ncell = cell_count.size
+        for _ in range(steps):
+            if ctl[DONE] != 0.0:
+                break
+            for i in range(t, n, nt):
+                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl)
+                keys[i] = cell_of(i, pos, grid_f, grid_i)
+            for cell in range(t, ncell, nt):
+                cell_count[cell] = 0
+            cuda.syncthreads()
+            for i in range(t, n, nt):
+                cuda.atomic.add(cell_count, keys[i], 1)
+            cuda.syncthreads()
+            _block_scan(cell_count, cell_start, cursor)
+            cuda.syncthreads()
+            for i in range(t, n, nt):
+                order[cuda.atomic.add(cursor, keys[i], 1)] = i
+            cuda.syncthreads()
+            for cell in range(t, ncell, nt):
+                _order_cell(order, cell_start, cell_count, cell)
+            cuda.syncthreads()
+            for k in range(t, n, nt):
+                _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                            pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2)
+            cuda.syncthreads()
+            for k in range(t, n, nt):
+                _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                           pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2)
+            cuda.syncthreads()
+            if not continuity:
+                for i in range(t, n, nt):
+                    density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
+                cuda.syncthreads()
+            mine = math.inf
+            for i in range(t, n, nt):
+                forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
+                       grid_f, grid_i, ctl)
+                if kind[i] != FROZEN:
+                    mine = min(mine, dt_i[i])
+            dt_min = _block_min(mine)
+            for i in range(t, n, nt):
+                code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
+                               kind, ctl)
+                if code != 0:
+                    cuda.atomic.min(fail, 0, code)
+            cuda.syncthreads()
+            if t == 0:
+                ctl[DT_MIN] = dt_min
+                finish(ctl, fail)
+                ctl[DT_MIN] = math.inf
+            cuda.syncthreads()
+
+    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish, k_block_loop
 
 
 class CudaBackend:
@@ -208,7 +327,8 @@ class CudaBackend:
         if "cuda" not in bodies:  # compiled once per scene specification, reused by later runs
             bodies["cuda"] = _build(bodies)
         (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
-         self.k_finish) = bodies["cuda"]
+         self.k_finish, self.k_block_loop) = bodies["cuda"]
+        self.one_block = n <= ONE_BLOCK_MAX
         dev = cuda.get_current_device()
         name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name
         name = name.decode() if isinstance(name, bytes) else str(name)
@@ -291,6 +411,11 @@ class CudaBackend:
         self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
 
     def run_steps(self, steps):
+        if self.one_block:
+            s = self.s
+            self.k_block_loop[1, SCAN_THREADS](steps, *[s[k] for k in STATE], self.order, self.cursor,
+                                               *[self.spare[k] for k in PERMUTED])
+            return
         _, step = self._phases()
         for _ in range(steps):
             for _, launch in step:

@@ -17,9 +17,7 @@ TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monag
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(B.BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
-STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", "de", "de_old",
-         "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
-         "ctl", "fail")
+STATE = B.STATE
 
 
 class SceneError(ValueError):

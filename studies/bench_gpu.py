@@ -1,7 +1,8 @@
 """The CUDA step split per kernel, against the card's own bandwidth floor.
 
 For a Sod-type scene (free ends, uniform h) at each particle count: the median time of
-a whole step (CUDA events around 20 steps, after warm-up, repeated), the median time of
+a whole step launched per phase (CUDA events around 20 steps, after warm-up,
+repeated) and, where the scene fits one block, of the one-block time loop, the median time of
 each launch group of the step (an event between launches), the bytes each group must
 move (each array it touches read or written once: `BYTES`), and the floor those bytes
 give at the copy bandwidth measured on the same card in the same run."""
@@ -67,6 +68,11 @@ def step_split(n, steps=20, repeats=7, warmup=5):
     be = CudaBackend(engine.compiled_bodies(scene), scene.n)
     be.load(host)
     be.init()
+    one_block = np.nan
+    if be.one_block:
+        be.run_steps(warmup)
+        one_block = statistics.median(be.time_steps(steps) / steps for _ in range(repeats))
+    be.one_block = False
     be.run_steps(warmup)
     be.synchronize()
     whole = [be.time_steps(steps) / steps for _ in range(repeats)]
@@ -76,6 +82,7 @@ def step_split(n, steps=20, repeats=7, warmup=5):
         raise RuntimeError(f"n = {n}: the timed run stopped (fail code {fail[0]}); its times are void")
     return {"particles": scene.n, "ms_per_step": statistics.median(whole),
             "ms_per_step_min": min(whole), "ms_per_step_max": max(whole),
+            "ms_per_step_one_block": one_block,
             "phase_ms": {k: statistics.median(v) for k, v in split.items()},
             "device": be.device}
 
@@ -98,6 +105,7 @@ def measure(ns, steps=20, repeats=7):
         {"ms_per_step": ("size", ms),
          "ms_per_step_min": ("size", np.array([r["ms_per_step_min"] for r in rows])),
          "ms_per_step_max": ("size", np.array([r["ms_per_step_max"] for r in rows])),
+         "ms_per_step_one_block": ("size", np.array([r["ms_per_step_one_block"] for r in rows])),
          "particle_steps_per_s": ("size", sizes / (ms * 1e-3)),
          "phase_ms": (("size", "phase"), phase_ms),
          "phase_bytes_per_particle": ("phase", per_particle),
@@ -122,4 +130,7 @@ def print_table(ds):
         print(f"{n:9d} {float(r.ms_per_step):9.4f} {float(r.ms_per_step_min):6.4f}-{float(r.ms_per_step_max):6.4f} "
               f"{float(r.particle_steps_per_s):10.3e} {float(r.floor_ms):9.4f} {float(r.fraction_of_floor):8.1%}  "
               + " ".join(f"{float(v):8.4f}" for v in r.phase_ms.values))
+    for n, v in zip(ds["size"].values, ds.ms_per_step_one_block.values):
+        if np.isfinite(v):
+            print(f"N = {n}: one-block time loop {v:.4f} ms/step")
     print(f"{'B/particle':>9s} " + " " * 55 + " ".join(f"{int(b):8d}" for b in ds.phase_bytes_per_particle.values))

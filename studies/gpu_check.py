@@ -16,24 +16,40 @@ from sph import engine
 from studies import norms, particles, scenes
 
 
+def _runs(scene, backend, one_block, repeats=7):
+    from sph import cuda
+    keep = cuda.ONE_BLOCK_MAX
+    cuda.ONE_BLOCK_MAX = cuda.ONE_BLOCK_MAX if one_block else 0
+    try:
+        first = engine.run(scene, backend=backend)
+        return first, [engine.run(scene, backend=backend)["wall_s"] for _ in range(repeats)]
+    finally:
+        cuda.ONE_BLOCK_MAX = keep
+
+
 def compare_seed():
+    """CPU, CUDA one-block loop and CUDA launch per phase on sod-seed, both densities."""
     problem, method = scenes.method_for("sod-seed")
     rows = {}
     for density in ("summation", "continuity"):
         m = scenes.with_density(method, density)
         scene = scenes.build(problem, m)
-        runs = {b: engine.run(scene, backend=b) for b in ("cpu", "cuda")}
+        paths = {"cpu": ("cpu", True), "cuda-block": ("cuda", True), "cuda-phases": ("cuda", False)}
+        runs, walls = {}, {}
+        for path, (backend, one_block) in paths.items():
+            runs[path], walls[path] = _runs(scene, backend, one_block)
         diff = {}
-        for key in ("pos", "vel", "rho", "e"):
-            a, b = runs["cpu"]["state"][key], runs["cuda"]["state"][key]
-            diff[key] = float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)))
-        walls = {b: [engine.run(scene, backend=b)["wall_s"] for _ in range(7)] for b in ("cpu", "cuda")}
+        for path in ("cuda-block", "cuda-phases"):
+            diff[path] = {}
+            for key in ("pos", "vel", "rho", "e"):
+                a, b = runs["cpu"]["state"][key], runs[path]["state"][key]
+                diff[path][key] = float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)))
         sol, _ = particles.run_sph(problem, m, backend="cuda")
         rows[density] = {
-            "max_rel_diff": diff, "steps": [runs[b]["steps"] for b in ("cpu", "cuda")],
-            "wall_median_s": {b: statistics.median(v) for b, v in walls.items()},
-            "wall_all_s": walls, "compile_s": {b: runs[b]["compile_s"] for b in runs},
-            "l1_rho_cuda": norms.errors(sol, problem)["L1"]["rho"], "device": runs["cuda"]["device"]}
+            "max_rel_diff": diff, "steps": {p: runs[p]["steps"] for p in runs},
+            "wall_median_s": {p: statistics.median(v) for p, v in walls.items()},
+            "wall_all_s": walls, "compile_s": {p: runs[p]["compile_s"] for p in runs},
+            "l1_rho_cuda": norms.errors(sol, problem)["L1"]["rho"], "device": runs["cuda-block"]["device"]}
     return rows
 
 
@@ -42,5 +58,8 @@ if __name__ == "__main__":
     result = {"host": platform.node(), "seed": compare_seed()}
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     for density, r in result["seed"].items():
-        print(density, r["device"], "steps", r["steps"], "max rel diff", r["max_rel_diff"],
-              "median loop s", r["wall_median_s"], "compile", r["compile_s"], "L1 rho", r["l1_rho_cuda"])
+        print(f"sod-seed {density} on {r['device']}: L1(rho) {r['l1_rho_cuda']:.4e}; steps {r['steps']}")
+        for path, median in r["wall_median_s"].items():
+            d = r["max_rel_diff"].get(path)
+            worst = f"max rel diff from cpu {max(d.values()):.2e}" if d else ""
+            print(f"  {path:12s} time loop median {median * 1e3:9.3f} ms  compile {r['compile_s'][path]:6.2f} s  {worst}")

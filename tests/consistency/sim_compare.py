@@ -1,6 +1,8 @@
 """Run a few steps of small scenes on the CPU backend and on the CUDA backend under
-numba's simulator (NUMBA_ENABLE_CUDASIM=1 must be set before numba is imported), and
-print the largest relative difference per field as JSON. Used by test_cuda_simulator."""
+numba's simulator (NUMBA_ENABLE_CUDASIM=1 must be set before numba is imported), the
+latter both launch per phase and as the one-block time loop, and print the largest
+relative difference of each CUDA path from the CPU per field as JSON. Used by
+test_cuda_simulator."""
 import json
 import sys
 
@@ -25,15 +27,20 @@ def compare(name):
     bodies = engine.compiled_bodies(scene)
     host = engine.initial_state(scene)
     out = {}
-    for key, be in (("cpu", CpuBackend(bodies, scene.n, engine.STATE)), ("cuda", CudaBackend(bodies, scene.n))):
+    for key in ("cpu", "cuda-phases", "cuda-block"):
+        if key == "cpu":
+            be = CpuBackend(bodies, scene.n, engine.STATE)
+        else:
+            be = CudaBackend(bodies, scene.n)
+            be.one_block = key == "cuda-block"
         be.load(host)
         be.init()
         be.run_steps(steps)
         out[key] = engine._sorted(be.fetch(engine.OUTPUT + ("p",)))
         out[key]["steps"] = int(be.control()[0][5])
-    diff = {k: float(np.max(np.abs(out["cpu"][k] - out["cuda"][k]) / np.maximum(np.abs(out["cpu"][k]), 1e-300)))
-            for k in ("pos", "vel", "rho", "e", "p")}
-    diff["steps"] = [out["cpu"]["steps"], out["cuda"]["steps"]]
+    diff = {path: {k: float(np.max(np.abs(out["cpu"][k] - out[path][k]) / np.maximum(np.abs(out["cpu"][k]), 1e-300)))
+                   for k in ("pos", "vel", "rho", "e", "p")} for path in ("cuda-phases", "cuda-block")}
+    diff["steps"] = [out[k]["steps"] for k in ("cpu", "cuda-phases", "cuda-block")]
     diff["n"] = scene.n
     return diff
 

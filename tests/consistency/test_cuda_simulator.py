@@ -1,4 +1,5 @@
-"""CPU and CUDA backends agree to 1e-12 in every field, with the CUDA kernels run by
+"""CPU and CUDA backends (launch per phase, and the one-block time loop) agree to 1e-12
+in every field, with the CUDA kernels run by
 numba's simulator in a separate process (the simulator must be enabled before numba is
 imported, and the PTX tests need it off)."""
 import json
@@ -21,9 +22,10 @@ def differences():
     return json.loads(run.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.parametrize("path", ["cuda-phases", "cuda-block"])
 @pytest.mark.parametrize("case", ["sod-summation", "wave-continuity-periodic", "walls-summation"])
-def test_cpu_and_simulated_cuda_agree(differences, case):
+def test_cpu_and_simulated_cuda_agree(differences, case, path):
     diff = differences[case]
-    assert diff["steps"][0] == diff["steps"][1] > 0
+    assert diff["steps"][0] == diff["steps"][1] == diff["steps"][2] > 0
     for field in ("pos", "vel", "rho", "e", "p"):
-        assert diff[field] <= 1e-12, (case, field, diff[field])
+        assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])

@@ -53,9 +53,16 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra):
     method["terms"] = method["terms"] + extra
     scene = scenes.build(prob, scenes.with_density(method, density))
     host = engine.initial_state(scene)
-    kernels = dict(zip(ARGS, sph_cuda._build(engine.compiled_bodies(scene))))
+    built = sph_cuda._build(engine.compiled_bodies(scene))
+    kernels = dict(zip(ARGS, built))
     for name, names in ARGS.items():
         _ptx(kernels[name], names, host)
+    # the one-block loop: steps, the state, order and cursor, the spares
+    loop_types = ((typeof(1),) + tuple(typeof(host[k]) for k in sph_cuda.STATE)
+                  + (typeof(host["keys"]), typeof(host["cell_start"]))
+                  + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
+    ptx, _ = cuda.compile_ptx(built[-1].py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
+    assert ".maxntid 1024" in ptx and "bar.sync" in ptx
 
 
 def test_shared_kernels_compile_for_sm90():
