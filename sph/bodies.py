@@ -27,21 +27,25 @@ FIELDS = ("rho", "e", "x", "v", "dt")
 NO_FAIL = 2**62
 DT_FAIL = FIELDS.index("dt") + 1
 # arrays carried through the sort by cell; the rest are recomputed after it
-PERMUTED = ("pid", "pos", "vel", "acc_old", "m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "kind")
+PERMUTED = ("pid", "pos", "vel", "acc_old", "m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "kind",
+            "alpha", "dalpha_old")
 # the whole engine state, in the order the backends pass it
 STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", "de", "de_old",
          "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
-         "ctl", "fail")
+         "ctl", "fail", "alpha", "dalpha", "dalpha_old")
 FROZEN = 1
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2}
 
 
 def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.01,
-                cfl=0.3, cfl_force=0.25, alpha_u=1.0):
+                cfl=0.3, cfl_force=0.25, alpha_u=1.0, delta=0.1, alpha_min=0.1, switch_sigma=0.1):
     """Compile the bodies for one scene specification; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
     continuity = "continuity-density" in terms
     conductivity = "artificial-conductivity" in terms
+    diffusion = "density-diffusion" in terms
+    switch = "viscosity-switch" in terms
+    divergence = continuity or switch
     visc = physics.monaghan_viscosity if "monaghan-viscosity" in terms else physics.no_viscosity
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
@@ -150,10 +154,11 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
 
     @numba.njit
     def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-               cell_start, cell_count, grid_f, grid_i, ctl):
-        """Momentum and energy equations in Monaghan's symmetric form, the continuity
-        equation and artificial conductivity where the scene asks for them, and the
-        particle's time-step limit."""
+               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha):
+        """Momentum and energy equations in Monaghan's symmetric form; where the scene
+        asks for them the continuity equation, density diffusion (Molteni & Colagrossi
+        2009, with the pair's h and mean sound speed), artificial conductivity and the
+        viscosity switch's rate (Morris & Monaghan 1997); the particle's step limit."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
@@ -163,6 +168,8 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         a2 = 0.0
         dei = 0.0
         drhoi = 0.0
+        divi = 0.0  # sum m_j v_ij . grad W_ij = -rho_i div v_i
+        ai = alpha_p[i] if switch else alpha
         vsig = 2.0 * ci
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
@@ -188,7 +195,11 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                     v1 = vel[1, i] - vel[1, j] if dim > 1 else 0.0
                     v2 = vel[2, i] - vel[2, j] if dim > 2 else 0.0
                     vr = v0 * r0 + v1 * r1 + v2 * r2
-                    pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, alpha, beta, eps)
+                    if switch:  # beta scales with alpha, as Morris & Monaghan take it
+                        aij = 0.5 * (ai + alpha_p[j])
+                        pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, aij, beta * aij / alpha, eps)
+                    else:
+                        pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, alpha, beta, eps)
                     coef = m[j] * (pri + p[j] / (rho[j] * rho[j]) + pij) * f
                     a0 -= coef * r0
                     a1 -= coef * r1
@@ -197,8 +208,10 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                     if conductivity:
                         dei += m[j] * physics.price_conductivity(ei, e[j], pi, p[j], rhoi, rho[j],
                                                                  alpha_u) * f * r
-                    if continuity:
-                        drhoi += m[j] * f * vr
+                    if divergence:
+                        divi += m[j] * f * vr
+                    if diffusion:
+                        drhoi += delta * hij * (ci + c[j]) * m[j] / rho[j] * (rhoi - rho[j]) * f
                     vsig = max(vsig, physics.signal_velocity(ci, c[j], vr, r))
         acc[0, i] = a0
         if dim > 1:
@@ -207,7 +220,10 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             acc[2, i] = a2
         de[i] = dei
         if continuity:
-            drho[i] = drhoi
+            drho[i] = divi + drhoi
+        if switch:
+            source = max(divi / rhoi, 0.0) * (alpha - ai)
+            dalpha[i] = source - (ai - alpha_min) * switch_sigma * ci / hi
         amag = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
         limit = cfl * hi / vsig
         if amag > 0.0:
@@ -215,7 +231,8 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         dt_i[i] = limit
 
     @numba.njit
-    def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl):
+    def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                alpha_p, dalpha, dalpha_old):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
         v, e (and rho) at the end of the step; keep the old rates for the correction."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
@@ -231,6 +248,9 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             pos[0, i] = lo + (pos[0, i] - lo) % period
         e[i] += de[i] * dt
         de_old[i] = de[i]
+        if switch:
+            alpha_p[i] += dalpha[i] * dt
+            dalpha_old[i] = dalpha[i]
         if continuity:
             rho[i] += drho[i] * dt
             drho_old[i] = drho[i]
@@ -238,7 +258,8 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             c[i] = physics.sound_speed(rho[i], p[i], g)
 
     @numba.njit
-    def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl):
+    def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl,
+                alpha_p, dalpha, dalpha_old):
         """Second kick: replace the predicted half of the step by the new rates, then
         check the particle's state. Records the lowest failing id (deterministic)."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
@@ -252,6 +273,8 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             if not math.isfinite(pos[k, i]):
                 code = 3
         e[i] += (de[i] - de_old[i]) * half
+        if switch:  # clipped: one explicit step at a strong shock can overshoot alpha
+            alpha_p[i] = min(max(alpha_p[i] + (dalpha[i] - dalpha_old[i]) * half, alpha_min), alpha)
         if not (e[i] > 0.0 and math.isfinite(e[i])):
             code = 2
         if continuity:

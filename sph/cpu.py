@@ -36,7 +36,7 @@ def build(bodies):
 
     @jit
     def sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                     keys, cell_start, cell_count, grid_f, grid_i):
+                     keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old):
         """Stable sort by cell (ties keep the current order), as the CUDA counting sort."""
         n = pid.size
         for i in numba.prange(n):
@@ -52,26 +52,26 @@ def build(bodies):
         tmp = np.empty(n)
         for a in (pos, vel, acc_old):
             _permute2(a, order, tmp)
-        for a in (m, h, rho, e, p, c, de_old, drho_old):
+        for a in (m, h, rho, e, p, c, de_old, drho_old, alpha, dalpha_old):
             _permute(a, order, tmp)
         _permute(pid, order, np.empty(n, dtype=pid.dtype))
         _permute(kind, order, np.empty(n, dtype=kind.dtype))
 
     @jit
     def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl):
+                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old):
         """Sort, density + EOS, forces and the time-step reduction."""
         if ctl[DONE] != 0.0:
             return
         n = pid.size
         sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                     keys, cell_start, cell_count, grid_f, grid_i)
+                     keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old)
         if not continuity:
             for i in numba.prange(n):
                 density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
         for i in numba.prange(n):
             forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-                   cell_start, cell_count, grid_f, grid_i, ctl)
+                   cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha)
         dt_min = np.inf
         for i in range(n):
             if kind[i] != FROZEN:
@@ -80,19 +80,21 @@ def build(bodies):
 
     @jit
     def run_steps(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail):
+                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                  dalpha_old):
         n = pid.size
         codes = np.zeros(n, dtype=np.int64)
         for _ in range(steps):
             if ctl[DONE] != 0.0:
                 break
             for i in numba.prange(n):
-                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl)
+                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                        alpha, dalpha, dalpha_old)
             evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl)
+                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old)
             for i in numba.prange(n):
                 codes[i] = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
-                                   drho_old, kind, ctl)
+                                   drho_old, kind, ctl, alpha, dalpha, dalpha_old)
             for i in range(n):
                 if codes[i] != 0:
                     fail[0] = min(fail[0], codes[i])
@@ -100,9 +102,9 @@ def build(bodies):
 
     @numba.njit
     def init(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-             kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail):
+             kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha, dalpha_old):
         evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl)
+                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old)
         finish(ctl, fail)
 
     return init, run_steps

@@ -16,6 +16,19 @@ THREADS = 128
 SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
 # scenes up to this many particles run their whole time loop in one block (k_block_loop)
 ONE_BLOCK_MAX = 4096
+# the state arrays each scene kernel takes, in order (the tests compile them from these)
+KERNEL_ARGS = {
+    "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
+    "k_density": ("pos", "m", "h", "rho", "e", "p", "c", "kind", "cell_start", "cell_count", "grid_f",
+                  "grid_i", "ctl"),
+    "k_forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind", "acc", "de", "drho", "dt_i",
+                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl", "alpha", "dalpha"),
+    "k_advance": ("pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
+                  "drho_old", "kind", "grid_f", "ctl", "alpha", "dalpha", "dalpha_old"),
+    "k_correct": ("pid", "pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
+                  "drho_old", "kind", "ctl", "fail", "alpha", "dalpha", "dalpha_old"),
+    "k_finish": ("ctl", "fail"),
+}
 # its registers must allow a full block (the simulator's jit takes no launch bounds)
 ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS,)}
 
@@ -116,8 +129,9 @@ def _order_cells(order, cell_start, cell_count, ctl):
 
 
 @cuda.jit(device=True)
-def _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+def _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha,
+                dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2,
+                alpha2, dalpha_old2):
     """Slot k of every carried array's permuted copy (arguments in PERMUTED order,
     sources then copies)."""
     i = order[k]
@@ -135,21 +149,26 @@ def _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, dr
     de_old2[k] = de_old[i]
     drho_old2[k] = drho_old[i]
     kind2[k] = kind[i]
+    alpha2[k] = alpha[i]
+    dalpha_old2[k] = dalpha_old[i]
 
 
 @cuda.jit
-def _gather(order, ctl, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-            pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+def _gather(order, ctl, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha,
+            dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2,
+            alpha2, dalpha_old2):
     """Permute every carried array into its spare in one launch."""
     k = cuda.grid(1)
     if k < order.size and ctl[DONE] == 0.0:
-        _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                    pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2)
+        _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha,
+                    dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2,
+                    kind2, alpha2, dalpha_old2)
 
 
 @cuda.jit(device=True)
-def _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-               pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+def _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha, dalpha_old,
+               pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2, alpha2,
+               dalpha_old2):
     for d in range(pos.shape[0]):
         pos[d, k] = pos2[d, k]
         vel[d, k] = vel2[d, k]
@@ -164,6 +183,8 @@ def _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, 
     de_old[k] = de_old2[k]
     drho_old[k] = drho_old2[k]
     kind[k] = kind2[k]
+    alpha[k] = alpha2[k]
+    dalpha_old[k] = dalpha_old2[k]
 
 
 @cuda.jit(device=True)
@@ -226,24 +247,27 @@ def _build(bodies):
 
     @cuda.jit
     def k_forces(pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                 grid_f, grid_i, ctl):
+                 grid_f, grid_i, ctl, alpha, dalpha):
         i = cuda.grid(1)
         if i < m.size:
             forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                   grid_f, grid_i, ctl)
+                   grid_f, grid_i, ctl, alpha, dalpha)
 
     @cuda.jit
-    def k_advance(pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl):
+    def k_advance(pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                  alpha, dalpha, dalpha_old):
         i = cuda.grid(1)
         if i < rho.size:
-            advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl)
+            advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                    alpha, dalpha, dalpha_old)
 
     @cuda.jit
-    def k_correct(pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl, fail):
+    def k_correct(pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl, fail,
+                  alpha, dalpha, dalpha_old):
         i = cuda.grid(1)
         if i < rho.size:
             code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
-                           kind, ctl)
+                           kind, ctl, alpha, dalpha, dalpha_old)
             if code != 0:
                 cuda.atomic.min(fail, 0, code)
 
@@ -257,8 +281,9 @@ def _build(bodies):
 
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, order, cursor,
-                     pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2):
+                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                     dalpha_old, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                     drho_old2, kind2, alpha2, dalpha_old2):
         """The whole time loop for a scene that one block can carry: the same bodies and
         the same stable sort as the launch-per-phase step, with block barriers between
         phases instead of launches, so `steps` steps cost one launch."""
@@ -268,7 +293,8 @@ def _build(bodies):
             if ctl[DONE] != 0.0:
                 break
             for i in range(t, n, nt):
-                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl)
+                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                        alpha, dalpha, dalpha_old)
                 keys[i] = cell_of(i, pos, grid_f, grid_i)
             for cell in range(t, ncell, nt):
                 cell_count[cell] = 0
@@ -286,11 +312,13 @@ def _build(bodies):
             cuda.syncthreads()
             for k in range(t, n, nt):
                 _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                            pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2)
+                            alpha, dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                            drho_old2, kind2, alpha2, dalpha_old2)
             cuda.syncthreads()
             for k in range(t, n, nt):
-                _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                           pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2)
+                _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha,
+                           dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                           drho_old2, kind2, alpha2, dalpha_old2)
             cuda.syncthreads()
             if not continuity:
                 for i in range(t, n, nt):
@@ -299,13 +327,13 @@ def _build(bodies):
             mine = math.inf
             for i in range(t, n, nt):
                 forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                       grid_f, grid_i, ctl)
+                       grid_f, grid_i, ctl, alpha, dalpha)
                 if kind[i] != FROZEN:
                     mine = min(mine, dt_i[i])
             dt_min = _block_min(mine)
             for i in range(t, n, nt):
                 code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
-                               kind, ctl)
+                               kind, ctl, alpha, dalpha, dalpha_old)
                 if code != 0:
                     cuda.atomic.min(fail, 0, code)
             cuda.syncthreads()
@@ -350,13 +378,15 @@ class CudaBackend:
         s, b = self.s, _blocks(self.n)
         ncell = s["cell_count"].size
 
-        def advance():
-            self.k_advance[b, THREADS](s["pos"], s["vel"], s["acc"], s["acc_old"], s["rho"], s["e"],
-                                       s["p"], s["c"], s["de"], s["de_old"], s["drho"], s["drho_old"],
-                                       s["kind"], s["grid_f"], s["ctl"])
+        def launch(kernel, blocks, threads):
+            return lambda: getattr(self, kernel)[blocks, threads](*[s[k] for k in KERNEL_ARGS[kernel]])
 
-        def keys():
-            self.k_keys[b, THREADS](s["pos"], s["keys"], s["grid_f"], s["grid_i"], s["ctl"])
+        advance = launch("k_advance", b, THREADS)
+        keys = launch("k_keys", b, THREADS)
+        density = launch("k_density", b, THREADS)
+        forces = launch("k_forces", b, THREADS)
+        correct = launch("k_correct", b, THREADS)
+        finish = launch("k_finish", 1, 1)
 
         def count():
             _zero[_blocks(ncell), THREADS](s["cell_count"], s["ctl"])
@@ -375,27 +405,8 @@ class CudaBackend:
             for k in PERMUTED:
                 s[k], self.spare[k] = self.spare[k], s[k]
 
-        def density():
-            self.k_density[b, THREADS](s["pos"], s["m"], s["h"], s["rho"], s["e"], s["p"], s["c"],
-                                       s["kind"], s["cell_start"], s["cell_count"], s["grid_f"],
-                                       s["grid_i"], s["ctl"])
-
-        def forces():
-            self.k_forces[b, THREADS](s["pos"], s["vel"], s["m"], s["h"], s["rho"], s["e"], s["p"],
-                                      s["c"], s["kind"], s["acc"], s["de"], s["drho"], s["dt_i"],
-                                      s["cell_start"], s["cell_count"], s["grid_f"], s["grid_i"],
-                                      s["ctl"])
-
         def reduce_dt():
             _reduce_dt[b, THREADS](s["dt_i"], s["kind"], s["ctl"])
-
-        def correct():
-            self.k_correct[b, THREADS](s["pid"], s["pos"], s["vel"], s["acc"], s["acc_old"], s["rho"],
-                                       s["e"], s["p"], s["c"], s["de"], s["de_old"], s["drho"],
-                                       s["drho_old"], s["kind"], s["ctl"], s["fail"])
-
-        def finish():
-            self.k_finish[1, 1](s["ctl"], s["fail"])
 
         evaluate = [("keys", keys), ("count", count), ("scan", scan), ("scatter", scatter),
                     ("gather", gather)]

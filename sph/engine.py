@@ -13,7 +13,7 @@ from sph import bodies as B
 from sph.kernels import KERNELS, SUPPORT
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
-         "artificial-conductivity")
+         "artificial-conductivity", "density-diffusion", "viscosity-switch")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(B.BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -55,6 +55,9 @@ class Scene:
     cfl: float = 0.3
     cfl_force: float = 0.25
     alpha_u: float = 1.0
+    delta: float = 0.1          # density diffusion strength
+    alpha_min: float = 0.1      # viscosity switch: the floor alpha decays to
+    switch_sigma: float = 0.1   # viscosity switch: decay rate in units of c / h
     frozen: np.ndarray = None
     name: str = "scene"
     full_domain_particles: int = 0  # the fluid count without trimming (0: not trimmed)
@@ -90,7 +93,7 @@ class Scene:
             bad("cfl", self.cfl, "must be in (0, 1]")
         if not 0.0 < self.cfl_force <= 1.0:
             bad("cfl_force", self.cfl_force, "must be in (0, 1]")
-        for name in ("alpha", "beta", "eps", "alpha_u"):
+        for name in ("alpha", "beta", "eps", "alpha_u", "delta", "alpha_min", "switch_sigma"):
             if not getattr(self, name) >= 0.0:
                 bad(name, getattr(self, name), "must be >= 0")
         if self.kernel not in KERNELS:
@@ -105,6 +108,13 @@ class Scene:
         for required in ("momentum", "energy"):
             if required not in self.terms:
                 bad("terms", list(self.terms), f"gas dynamics needs {required!r}")
+        if "density-diffusion" in self.terms and "continuity-density" not in self.terms:
+            bad("terms", list(self.terms), "density-diffusion acts on continuity-density only")
+        if "viscosity-switch" in self.terms:
+            if "monaghan-viscosity" not in self.terms:
+                bad("terms", list(self.terms), "viscosity-switch needs monaghan-viscosity")
+            if not 0.0 <= self.alpha_min <= self.alpha or self.alpha == 0.0:
+                bad("alpha_min", self.alpha_min, f"the switch needs 0 <= alpha_min <= alpha = {self.alpha} > 0")
 
 
 def _grid(scene):
@@ -153,7 +163,8 @@ def initial_state(scene):
         "kind": np.where(frozen, B.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
-        "fail": np.array([B.NO_FAIL, 0], dtype=np.int64)}
+        "fail": np.array([B.NO_FAIL, 0], dtype=np.int64),
+        "alpha": np.full(n, float(scene.alpha)), "dalpha": z(n), "dalpha_old": z(n)}
 
 
 _BODIES = {}
@@ -161,11 +172,13 @@ _BODIES = {}
 
 def compiled_bodies(scene):
     key = (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
-           scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force, scene.alpha_u)
+           scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force, scene.alpha_u, scene.delta,
+           scene.alpha_min, scene.switch_sigma)
     if key not in _BODIES:
         _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
                                      scene.gamma, scene.alpha, scene.beta, scene.eps, scene.cfl,
-                                     scene.cfl_force, scene.alpha_u)
+                                     scene.cfl_force, scene.alpha_u, scene.delta, scene.alpha_min,
+                                     scene.switch_sigma)
     return _BODIES[key]
 
 

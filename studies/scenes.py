@@ -30,7 +30,7 @@ CATALOG = Path(__file__).parent / "scenes"
 DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary": None,
             "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
             "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25, "alpha_u": 1.0,
-            "domain": "full"}
+            "delta": 0.1, "alpha_min": 0.1, "switch_sigma": 0.1, "domain": "full"}
 DOMAINS = ("full", "auto")
 # domain = "auto": the particles kept are those that can influence the analysis window by
 # t_end: the window widened by the fastest characteristic speed times t_end, times this
@@ -207,6 +207,8 @@ def build(problem, method, name=None):
                  domain=problem.domain, terms=tuple(method["terms"]), kernel=method["kernel"],
                  boundary=boundary, alpha=float(method["alpha"]), beta=float(method["beta"]),
                  eps=float(method["eps"]), cfl=float(method["cfl"]),
-                 cfl_force=float(method["cfl_force"]), alpha_u=float(method["alpha_u"]), frozen=frozen, name=name or problem.name,
+                 cfl_force=float(method["cfl_force"]), alpha_u=float(method["alpha_u"]),
+                 delta=float(method["delta"]), alpha_min=float(method["alpha_min"]),
+                 switch_sigma=float(method["switch_sigma"]), frozen=frozen, name=name or problem.name,
                  full_domain_particles=full)
 

@@ -15,17 +15,7 @@ from studies import scenes
 
 pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
 
-ARGS = {
-    "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
-    "k_density": ("pos", "m", "h", "rho", "e", "p", "c", "kind", "cell_start", "cell_count", "grid_f", "grid_i", "ctl"),
-    "k_forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind", "acc", "de", "drho", "dt_i",
-                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl"),
-    "k_advance": ("pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho", "drho_old",
-                  "kind", "grid_f", "ctl"),
-    "k_correct": ("pid", "pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
-                  "drho_old", "kind", "ctl", "fail"),
-    "k_finish": ("ctl", "fail"),
-}
+ARGS = sph_cuda.KERNEL_ARGS
 SHARED = {
     "_count": ("keys", "cell_count", "ctl"), "_zero": ("cell_count", "ctl"),
     "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl"),
