@@ -23,7 +23,7 @@ def differences():
 
 
 @pytest.mark.parametrize("path", ["cuda-phases", "cuda-block"])
-@pytest.mark.parametrize("case", ["sod-summation", "wave-continuity-periodic", "walls-summation"])
+@pytest.mark.parametrize("case", ["sod-summation", "wave-continuity-periodic", "walls-summation", "sod-every-term"])
 def test_cpu_and_simulated_cuda_agree(differences, case, path):
     diff = differences[case]
     assert diff["steps"][0] == diff["steps"][1] == diff["steps"][2] > 0

@@ -1,0 +1,73 @@
+"""Each optional term against a small case worked by hand: three particles on a line,
+h = 1, spacing 0.5, so every pair is inside the support and the cubic spline's values
+are the textbook ones (q = 0.5: dW/dq = -(2/3)(3q - 2.25q^2) = -0.625; q = 1: -0.5).
+The rates are read after the first force evaluation (the CPU backend's init)."""
+import numpy as np
+import pytest
+
+from sph import engine
+from sph.cpu import CpuBackend
+
+DW = {0.5: -0.625, 1.0: -0.5}  # dW/dr for the cubic spline in 1D, h = 1
+BASE = ("momentum", "energy", "monaghan-viscosity")
+
+
+def _scene(terms, v=(0.0, 0.0, 0.0), rho=(1.0, 1.0, 1.0), **kw):
+    scene = engine.Scene(pos=np.array([[0.0, 0.5, 1.0]]), vel=np.array([v], float), rho=np.array(rho, float),
+                         e=np.ones(3), m=np.full(3, 0.5), h=np.ones(3), gamma=5.0 / 3.0, t_end=1.0,
+                         domain=(0.0, 1.0), terms=terms, **kw)
+    scene.validate()
+    return scene
+
+
+def _rates(terms, alpha0=None, **kw):
+    scene = _scene(terms, **kw)
+    be = CpuBackend(engine.compiled_bodies(scene), scene.n, engine.STATE)
+    host = engine.initial_state(scene)
+    if alpha0 is not None:
+        host["alpha"][:] = alpha0
+    be.load(host)
+    be.init()
+    return engine._sorted(be.fetch(("pid", "rho", "p", "c", "drho", "dalpha", "alpha")))
+
+
+def test_density_diffusion_middle_particle():
+    # continuity keeps the initial rho; middle particle 2.0 between two at 1.0, at rest
+    rho = (1.0, 2.0, 1.0)
+    out = _rates(("continuity-density",) + BASE + ("density-diffusion",), rho=rho, delta=0.1)
+    c = out["c"]
+    # drho_1 = sum_j delta h (c_1 + c_j) m_j / rho_j (rho_1 - rho_j) (dW/dr / r), r = 0.5 both sides
+    f = DW[0.5] / 0.5
+    hand = sum(0.1 * 1.0 * (c[1] + c[j]) * 0.5 / rho[j] * (rho[1] - rho[j]) * f for j in (0, 2))
+    assert out["drho"][1] == pytest.approx(hand, rel=1e-12)
+    assert hand < 0  # the peak diffuses down
+    # the end particles gain: diffusion pulls them toward the middle's density
+    assert out["drho"][0] > 0 and out["drho"][2] > 0
+
+
+def test_viscosity_switch_rate():
+    # particles converging on the middle one (v = +1, 0, -1), alpha started at 0.5 of a
+    # maximum 1.5: dalpha = max(-div v, 0) (alpha_max - alpha) - (alpha - alpha_min) sigma c / h
+    out = _rates(("summation-density",) + BASE + ("viscosity-switch",), v=(1.0, 0.0, -1.0),
+                 alpha0=0.5, alpha=1.5, alpha_min=0.2, switch_sigma=0.1)
+    rho, c = out["rho"], out["c"]
+    # -rho_1 div v_1 = sum_j m_j (v_1 - v_j)(x_1 - x_j) dW/dr / r over j = 0, 2
+    compression = sum(0.5 * (0.0 - vj) * (0.5 - xj) * DW[0.5] / 0.5 for vj, xj in ((1.0, 0.0), (-1.0, 1.0)))
+    assert compression == pytest.approx(0.625)
+    hand = compression / rho[1] * (1.5 - 0.5) - (0.5 - 0.2) * 0.1 * c[1] / 1.0
+    assert out["dalpha"][1] == pytest.approx(hand, rel=1e-12)
+    # diverging instead: no source, only the decay
+    out = _rates(("summation-density",) + BASE + ("viscosity-switch",), v=(-1.0, 0.0, 1.0),
+                 alpha0=0.5, alpha=1.5, alpha_min=0.2, switch_sigma=0.1)
+    assert out["dalpha"][1] == pytest.approx(-(0.5 - 0.2) * 0.1 * out["c"][1], rel=1e-12)
+
+
+@pytest.mark.parametrize("terms,field,value,match", [
+    (("summation-density",) + BASE + ("density-diffusion",), None, None, "continuity-density only"),
+    (("summation-density", "momentum", "energy", "viscosity-switch"), None, None, "needs monaghan-viscosity"),
+    (("summation-density",) + BASE + ("viscosity-switch",), "alpha_min", 3.0, "alpha_min = 3.0"),
+])
+def test_bad_term_combinations_are_named(terms, field, value, match):
+    kw = {field: value} if field else {}
+    with pytest.raises(engine.SceneError, match=match):
+        _scene(terms, **kw)
