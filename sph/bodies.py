@@ -34,7 +34,9 @@ STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", 
          "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
          "ctl", "fail", "alpha", "dalpha", "dalpha_old")
 FROZEN = 1
-BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2}
+# open: free ends with buffers; a buffer particle that drifts into the domain becomes
+# fluid (inflow), a fluid particle that leaves it becomes buffer (outflow)
+BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 3}
 
 
 def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.01,
@@ -50,6 +52,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
     walls = mode == 2
+    open_ends = mode == 3
     noff = 3**dim
     g = gamma
 
@@ -234,18 +237,28 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
     def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
                 alpha_p, dalpha, dalpha_old):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
-        v, e (and rho) at the end of the step; keep the old rates for the correction."""
-        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+        v, e (and rho) at the end of the step; keep the old rates for the correction.
+        Frozen particles keep their state and drift with their own velocity, so a buffer
+        end carries the undisturbed inflow or outflow along with the fluid."""
+        if ctl[DONE] != 0.0:
             return
         dt = ctl[DT]
+        lo, hi = grid_f[2 * dim + 1], grid_f[2 * dim + 2]
+        if kind[i] == FROZEN:
+            for k in range(dim):
+                pos[k, i] += vel[k, i] * dt
+            if open_ends and lo <= pos[0, i] <= hi:
+                kind[i] = 0
+            return
         for k in range(dim):
             a = acc[k, i]
             pos[k, i] += (vel[k, i] + 0.5 * dt * a) * dt
             vel[k, i] += a * dt
             acc_old[k, i] = a
         if periodic:  # back into the box, which the cell search assumes
-            lo, period = grid_f[2 * dim + 1], grid_f[2 * dim]
-            pos[0, i] = lo + (pos[0, i] - lo) % period
+            pos[0, i] = lo + (pos[0, i] - lo) % grid_f[2 * dim]
+        if open_ends and not lo <= pos[0, i] <= hi:
+            kind[i] = FROZEN
         e[i] += de[i] * dt
         de_old[i] = de[i]
         if switch:

@@ -55,3 +55,22 @@ def contact_oscillation(solution, problem, half_width=0.1):
     rho = solution["rho"].values[inside]
     exact = problem.exact(np.array([xc - half_width, xc + half_width]), solution.attrs["t"])["rho"]
     return float(np.sum(np.abs(np.diff(rho))) - abs(exact[1] - exact[0]))
+
+
+def pressure_uniformity(solution, p0):
+    """Largest |p / p0 - 1| over the solution: a contact in equilibrium must keep it 0."""
+    return float(np.max(np.abs(solution["p"].values / p0 - 1.0)))
+
+
+def noh_plateau(solution, problem):
+    """Mean density between a quarter and three quarters of the way from the collision
+    point to the shock (|x - x0| in [t/12, t/4] for gamma 5/3, shock at t/3): the
+    post-shock plateau outside the wall-heating zone at the centre. Exact: 4."""
+    from reference import riemann
+    t = solution.attrs["t"]
+    star = riemann.star_state(problem.left, problem.right, problem.gamma)
+    rho_in, v_in = problem.right[0], problem.right[1]
+    shock = abs(v_in) * rho_in / (star.rho_right - rho_in) * t  # mass balance across the shock
+    r = np.abs(solution["x"].values - problem.x0)
+    inside = (r >= 0.25 * shock) & (r <= 0.75 * shock)
+    return float(np.mean(solution["rho"].values[inside]))

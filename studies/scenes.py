@@ -12,8 +12,9 @@ ratio at the contact, and without adaptive h and its grad-h terms the pressure t
 does not balance (Sod at 720 particles: L1(rho) 3.3e-2 with h = 1.5 dx per side against
 5.5e-3 with h = 1.5 dx_max).
 Transmissive problem ends become `buffer` ends: frozen particles continuing the lattice
-for two kernel supports, so the fluid sees the undisturbed state (exact as long as no
-wave reaches the end, which the catalog's domains ensure).
+for two kernel supports plus the distance the side's flow covers by t_end, drifting with
+that flow at their initial state, so the fluid sees the undisturbed state (exact as
+long as no wave reaches the end, which the catalog's domains ensure).
 """
 import math
 from pathlib import Path
@@ -160,8 +161,11 @@ def _lattice(problem, method):
         nl = min(nl, math.floor((x0 - (problem.window[0] - r)) / dxl))
         nr = min(nr, math.floor((problem.window[1] + r - x0) / dxr))
         buffer = True  # the cut ends see the undisturbed state, as the waves never get there
-    extra_l = math.ceil(2 * SUPPORT * h / dxl) if buffer else 0
-    extra_r = math.ceil(2 * SUPPORT * h / dxr) if buffer else 0
+    # a buffer is two kernel supports, plus the distance its side's flow covers by t_end:
+    # it drifts with that flow, so an inflow end stays fed and an outflow end stays covered
+    drift_l, drift_r = abs(problem.left[1]) * problem.t_end, abs(problem.right[1]) * problem.t_end
+    extra_l = math.ceil((2 * SUPPORT * h + drift_l) / dxl) if buffer else 0
+    extra_r = math.ceil((2 * SUPPORT * h + drift_r) / dxr) if buffer else 0
     kl = np.arange(nl + extra_l, 0, -1)
     kr = np.arange(1, nr + extra_r + 1)
     x = np.concatenate([x0 - kl * dxl, x0 + kr * dxr])
@@ -201,10 +205,14 @@ def build(problem, method, name=None):
         for q, k in ((rho, 0), (v, 1), (p, 2)):
             q[:] = np.where(left, problem.left[k], problem.right[k])
     h = np.full(x.size, float(method["h"]) if method["h"] else method["eta"] * float(spacing.max()))
-    boundary = {"buffer": "free"}.get(method["boundary"], method["boundary"])
+    boundary, domain = method["boundary"], problem.domain
+    if frozen.any():  # buffer ends: open boundaries at the fluid's initial extent
+        half = 0.5 * spacing[~frozen]
+        boundary = "open"
+        domain = (float(np.min(x[~frozen] - half)), float(np.max(x[~frozen] + half)))
     return Scene(pos=x[None, :], vel=v[None, :], rho=rho, e=p / ((problem.gamma - 1.0) * rho),
                  m=np.full(x.size, mass), h=h, gamma=problem.gamma, t_end=problem.t_end,
-                 domain=problem.domain, terms=tuple(method["terms"]), kernel=method["kernel"],
+                 domain=domain, terms=tuple(method["terms"]), kernel=method["kernel"],
                  boundary=boundary, alpha=float(method["alpha"]), beta=float(method["beta"]),
                  eps=float(method["eps"]), cfl=float(method["cfl"]),
                  cfl_force=float(method["cfl_force"]), alpha_u=float(method["alpha_u"]),

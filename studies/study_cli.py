@@ -14,6 +14,11 @@ def add_parsers(sub):
     st.add_argument("--out", default="study-out", help="folder for the dataset, the case store, the plots")
     st.add_argument("--no-plots", action="store_true")
     st.set_defaults(func=_study)
+    mx = sub.add_parser("matrix", help="run a stability matrix: hard problems x methods")
+    mx.add_argument("file", help="matrix TOML (e.g. studies/hard_cases.toml)")
+    mx.add_argument("--backend", default="auto", help="auto | cpu | cuda, for the SPH cases")
+    mx.add_argument("--out", default="matrix-out", help="folder for the dataset, the case store, the figure")
+    mx.set_defaults(func=_matrix)
     pl = sub.add_parser("plot", help="draw a study dataset's convergence, speed-error and profile figures")
     pl.add_argument("dataset")
     pl.add_argument("--out", help="folder for the PNGs (default: beside the dataset)")
@@ -39,6 +44,20 @@ def _study(args):
         from studies import study_plots
         for p in study_plots.plot_all(path, args.out):
             print(f"wrote {p}")
+
+
+def _matrix(args):
+    from studies import matrix
+    if args.backend not in ("auto", "cpu", "cuda"):
+        raise InputError(f"backend = {args.backend!r}: must be one of auto, cpu, cuda")
+    if args.backend == "cuda":
+        _require_gpu()
+    m = matrix.load(args.file)
+    ds, path = matrix.run(m, args.out, backend=args.backend)
+    print(matrix.table(ds))
+    print(f"wrote {path}")
+    figure = matrix.plot(ds, Path(args.out) / f"{m['name']}.png")
+    print(f"wrote {figure}")
 
 
 def _require_gpu():
