@@ -71,8 +71,11 @@ def _fill_ghosts(w, n, lo, hi):
             w[1, NG + n + k] = -w[1, NG + n + k]
 
 
-def make_solver(scheme, flux="hllc", limiter="mc"):
-    """Compile the time loop for one scheme, flux and limiter."""
+def make_bodies(scheme, flux="hllc", limiter="mc"):
+    """The per-index pieces of one step, as numba functions shared by the CPU loop below
+    and the CUDA backend (`reference.finite_volume_cuda`): the signal speed of cell i,
+    the half-step-evolved face values of cell k (k = 0 is the ghost left of the first
+    cell), the flux through face f, and the conservative update of cell k."""
     if scheme not in SCHEMES:
         raise ValueError(f"scheme = {scheme!r}: must be one of {', '.join(SCHEMES)}")
     if flux not in FLUXES:
@@ -81,6 +84,74 @@ def make_solver(scheme, flux="hllc", limiter="mc"):
         raise ValueError(f"limiter = {limiter!r}: must be one of {', '.join(LIMITERS)}")
     riemann = FLUXES[flux]
     slope = LIMITERS[limiter] if scheme == "muscl" else _zero_slope
+
+    @numba.njit
+    def signal(i, w, g):
+        return abs(w[1, i]) + math.sqrt(g * w[2, i] / w[0, i])
+
+    @numba.njit
+    def faces(k, w, face, half, g):
+        i = k + NG - 1
+        dr = slope(w[0, i] - w[0, i - 1], w[0, i + 1] - w[0, i])
+        du = slope(w[1, i] - w[1, i - 1], w[1, i + 1] - w[1, i])
+        dp = slope(w[2, i] - w[2, i - 1], w[2, i + 1] - w[2, i])
+        rl, ul, pl = w[0, i] - 0.5 * dr, w[1, i] - 0.5 * du, w[2, i] - 0.5 * dp
+        rr, ur, pr = w[0, i] + 0.5 * dr, w[1, i] + 0.5 * du, w[2, i] + 0.5 * dp
+        ok = rl > 0.0 and rr > 0.0 and pl > 0.0 and pr > 0.0
+        if ok:
+            fl0, fl1, fl2 = physical_flux(rl, ul, pl, g)
+            fr0, fr1, fr2 = physical_flux(rr, ur, pr, g)
+            d0, d1, d2 = half * (fl0 - fr0), half * (fl1 - fr1), half * (fl2 - fr2)
+            for side in range(2):
+                r, u, p = (rl, ul, pl) if side == 0 else (rr, ur, pr)
+                r_new = r + d0
+                m_new = r * u + d1
+                en_new = p / (g - 1.0) + 0.5 * r * u * u + d2
+                if r_new <= 0.0:
+                    ok = False
+                    break
+                p_new = (g - 1.0) * (en_new - 0.5 * m_new * m_new / r_new)
+                ok = ok and p_new > 0.0
+                face[0, side, k] = r_new
+                face[1, side, k] = m_new / r_new
+                face[2, side, k] = p_new
+        if not ok:
+            for side in range(2):
+                for q in range(3):
+                    face[q, side, k] = w[q, i]
+
+    @numba.njit
+    def interface(f, face, flux_at, g):
+        flux_at[0, f], flux_at[1, f], flux_at[2, f] = riemann(
+            face[0, 1, f], face[1, 1, f], face[2, 1, f],
+            face[0, 0, f + 1], face[1, 0, f + 1], face[2, 0, f + 1], g)
+
+    @numba.njit
+    def update(k, w, flux_at, lam, g):
+        """Returns True when the cell's density or pressure went non-positive."""
+        i = k + NG
+        r, u, p = w[0, i], w[1, i], w[2, i]
+        u0 = r - lam * (flux_at[0, k + 1] - flux_at[0, k])
+        u1 = r * u - lam * (flux_at[1, k + 1] - flux_at[1, k])
+        u2 = p / (g - 1.0) + 0.5 * r * u * u - lam * (flux_at[2, k + 1] - flux_at[2, k])
+        w[0, i] = u0
+        w[1, i] = u1 / u0
+        w[2, i] = (g - 1.0) * (u2 - 0.5 * u1 * u1 / u0)
+        return not (w[0, i] > 0.0 and w[2, i] > 0.0)
+
+    return {"signal": signal, "faces": faces, "interface": interface, "update": update}
+
+
+@numba.njit(cache=True)
+def step_size(smax, steps, cfl, dx, remaining):
+    c = cfl * START_CFL_FACTOR if steps < START_STEPS else cfl
+    return min(c * dx / smax, remaining)
+
+
+def make_solver(scheme, flux="hllc", limiter="mc"):
+    """Compile the time loop for one scheme, flux and limiter."""
+    b = make_bodies(scheme, flux, limiter)
+    signal, faces, interface, update = b["signal"], b["faces"], b["interface"], b["update"]
 
     @numba.njit
     def run(w0, dx, t_end, cfl, g, lo, hi):
@@ -97,55 +168,17 @@ def make_solver(scheme, flux="hllc", limiter="mc"):
             _fill_ghosts(w, n, lo, hi)
             smax = 0.0
             for i in range(NG, NG + n):
-                smax = max(smax, abs(w[1, i]) + math.sqrt(g * w[2, i] / w[0, i]))
-            c = cfl * START_CFL_FACTOR if steps < START_STEPS else cfl
-            dt = min(c * dx / smax, t_end - t)
+                smax = max(smax, signal(i, w, g))
+            dt = step_size(smax, steps, cfl, dx, t_end - t)
             half = 0.5 * dt / dx
             for k in range(n + 2):
-                i = k + NG - 1
-                dr = slope(w[0, i] - w[0, i - 1], w[0, i + 1] - w[0, i])
-                du = slope(w[1, i] - w[1, i - 1], w[1, i + 1] - w[1, i])
-                dp = slope(w[2, i] - w[2, i - 1], w[2, i + 1] - w[2, i])
-                rl, ul, pl = w[0, i] - 0.5 * dr, w[1, i] - 0.5 * du, w[2, i] - 0.5 * dp
-                rr, ur, pr = w[0, i] + 0.5 * dr, w[1, i] + 0.5 * du, w[2, i] + 0.5 * dp
-                ok = rl > 0.0 and rr > 0.0 and pl > 0.0 and pr > 0.0
-                if ok:
-                    fl0, fl1, fl2 = physical_flux(rl, ul, pl, g)
-                    fr0, fr1, fr2 = physical_flux(rr, ur, pr, g)
-                    d0, d1, d2 = half * (fl0 - fr0), half * (fl1 - fr1), half * (fl2 - fr2)
-                    for side in range(2):
-                        r, u, p = (rl, ul, pl) if side == 0 else (rr, ur, pr)
-                        r_new = r + d0
-                        m_new = r * u + d1
-                        en_new = p / (g - 1.0) + 0.5 * r * u * u + d2
-                        if r_new <= 0.0:
-                            ok = False
-                            break
-                        p_new = (g - 1.0) * (en_new - 0.5 * m_new * m_new / r_new)
-                        ok = ok and p_new > 0.0
-                        face[0, side, k] = r_new
-                        face[1, side, k] = m_new / r_new
-                        face[2, side, k] = p_new
-                if not ok:
-                    for side in range(2):
-                        for q in range(3):
-                            face[q, side, k] = w[q, i]
+                faces(k, w, face, half, g)
             for f in range(n + 1):
-                flux_at[0, f], flux_at[1, f], flux_at[2, f] = riemann(
-                    face[0, 1, f], face[1, 1, f], face[2, 1, f],
-                    face[0, 0, f + 1], face[1, 0, f + 1], face[2, 0, f + 1], g)
+                interface(f, face, flux_at, g)
             lam = dt / dx
             bad = -1
             for k in range(n):
-                i = k + NG
-                r, u, p = w[0, i], w[1, i], w[2, i]
-                u0 = r - lam * (flux_at[0, k + 1] - flux_at[0, k])
-                u1 = r * u - lam * (flux_at[1, k + 1] - flux_at[1, k])
-                u2 = p / (g - 1.0) + 0.5 * r * u * u - lam * (flux_at[2, k + 1] - flux_at[2, k])
-                w[0, i] = u0
-                w[1, i] = u1 / u0
-                w[2, i] = (g - 1.0) * (u2 - 0.5 * u1 * u1 / u0)
-                if not (w[0, i] > 0.0 and w[2, i] > 0.0) and bad < 0:
+                if update(k, w, flux_at, lam, g) and bad < 0:
                     bad = k
             t += dt
             steps += 1

@@ -53,9 +53,32 @@ def compare_seed():
     return rows
 
 
+def speed_vs_error(particles_n=(400, 800, 1600, 3200, 6400, 12800), cells=(100, 200, 400, 800, 1600, 3200, 6400)):
+    """Classic Sod: L1(rho) against the time loop for SPH (summation, CUDA) and
+    MUSCL-Hancock (CUDA and CPU), each timed on its second run (the first compiles)."""
+    from studies import mesh, problems
+    problem = problems.load("sod")
+    rows = []
+    for n in particles_n:
+        _, method = scenes.method_for("sod", {"n": n})
+        for _ in range(2):
+            sol, _ = particles.run_sph(problem, method, backend="cuda")
+        rows.append({"solver": "sph-summation", "backend": "cuda", "resolution": n,
+                     "l1_rho": norms.errors(sol, problem)["L1"]["rho"], "wall_s": sol.attrs["wall_s"]})
+    for backend in ("cuda", "cpu"):
+        for c in cells:
+            for _ in range(2):
+                sol = mesh.run_reference(problem, "muscl", c, backend=backend)
+            rows.append({"solver": "muscl", "backend": backend, "resolution": c,
+                         "l1_rho": norms.errors(sol, problem)["L1"]["rho"], "wall_s": sol.attrs["wall_s"]})
+    return rows
+
+
 if __name__ == "__main__":
     outdir = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
     result = {"host": platform.node(), "seed": compare_seed()}
+    (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+    result["speed_vs_error"] = speed_vs_error()
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     for density, r in result["seed"].items():
         print(f"sod-seed {density} on {r['device']}: L1(rho) {r['l1_rho_cuda']:.4e}; steps {r['steps']}")
@@ -63,3 +86,6 @@ if __name__ == "__main__":
             d = r["max_rel_diff"].get(path)
             worst = f"max rel diff from cpu {max(d.values()):.2e}" if d else ""
             print(f"  {path:12s} time loop median {median * 1e3:9.3f} ms  compile {r['compile_s'][path]:6.2f} s  {worst}")
+    print("classic Sod, L1(rho) against time loop:")
+    for r in result["speed_vs_error"]:
+        print(f"  {r['solver']:14s} {r['backend']:5s} {r['resolution']:6d}  L1 {r['l1_rho']:.3e}  {r['wall_s'] * 1e3:10.3f} ms")

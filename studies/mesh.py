@@ -17,7 +17,8 @@ def cell_centres(problem, cells):
     return lo + dx * (np.arange(cells) + 0.5), dx
 
 
-def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9):
+def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, backend="cpu"):
+    """A reference Solution; `backend` cuda runs Godunov / MUSCL-Hancock on the GPU."""
     if solver not in SOLVERS:
         raise InputError(f"solver = {solver!r}: must be one of {', '.join(SOLVERS)}")
     if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or cells < 2:
@@ -46,9 +47,15 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9):
         method.update(flux=flux, cfl=cfl)
         if solver == "muscl":
             method["limiter"] = limiter
-        result = finite_volume.solve(problem.initial(x), dx, problem.t_end, problem.gamma,
-                                     scheme=solver, flux=flux, limiter=limiter, cfl=cfl,
-                                     boundary=(problem.boundary, problem.boundary))
+        if backend not in ("cpu", "cuda"):
+            raise InputError(f"backend = {backend!r}: the mesh solvers run on cpu or cuda")
+        if backend == "cuda":
+            from reference import finite_volume_cuda as fv
+        else:
+            fv = finite_volume
+        result = fv.solve(problem.initial(x), dx, problem.t_end, problem.gamma, scheme=solver, flux=flux,
+                          limiter=limiter, cfl=cfl, boundary=(problem.boundary, problem.boundary))
+        method["backend"] = backend
     rho, v, p = result["w"]
     with np.errstate(divide="ignore", invalid="ignore"):
         e = np.where(rho > 0, p / ((problem.gamma - 1.0) * rho), 0.0)

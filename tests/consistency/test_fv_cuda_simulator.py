@@ -1,0 +1,48 @@
+"""The finite-volume solver's CUDA kernels reproduce the CPU solver (same bodies):
+under numba's simulator, in a separate process, to 1e-12 with the same step count; and
+every kernel compiles to PTX for sm_90."""
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from numba import config, cuda, typeof
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def differences():
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
+    run = subprocess.run([sys.executable, str(ROOT / "tests/consistency/fv_sim_compare.py")],
+                         env=env, capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert run.returncode == 0, run.stderr[-3000:]
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("case", ["sod-muscl", "toro-3-godunov", "sod-muscl-walls"])
+def test_cpu_and_simulated_cuda_agree(differences, case):
+    diff = differences[case]
+    assert diff["steps"][0] == diff["steps"][1] > 0
+    assert diff["t"][0] == diff["t"][1]
+    assert diff["max_rel_diff"] <= 1e-12
+
+
+@pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
+def test_kernels_compile_for_sm90(monkeypatch):
+    import types
+    import numba.cuda.dispatcher as dispatcher
+    from reference import finite_volume_cuda as fvc
+    monkeypatch.setattr(dispatcher, "get_current_device", lambda: types.SimpleNamespace(compute_capability=(9, 0)))
+    w, face, flux_at = np.zeros((3, 68)), np.zeros((3, 2, 66)), np.zeros((3, 65))
+    ctl, bad = np.zeros(7), np.zeros(1, np.int64)
+    f, i = typeof(1.0), typeof(1)
+    args = [(typeof(w), i, i, i, typeof(ctl)), (typeof(w), f, typeof(ctl)), (f, f, typeof(ctl)),
+            (typeof(w), typeof(face), f, f, typeof(ctl)), (typeof(face), typeof(flux_at), f, typeof(ctl)),
+            (typeof(w), typeof(flux_at), f, f, typeof(ctl), typeof(bad)), (typeof(ctl), typeof(bad))]
+    for kernel, sig in zip(fvc._build("muscl", "hllc", "mc"), args):
+        ptx, _ = cuda.compile_ptx(kernel.py_func, sig, cc=(9, 0))
+        assert ".target sm_90" in ptx and ".entry" in ptx
