@@ -32,15 +32,18 @@ PERMUTED = ("pid", "pos", "vel", "acc_old", "m", "h", "rho", "e", "p", "c", "de_
 # the whole engine state, in the order the backends pass it
 STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", "de", "de_old",
          "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
-         "ctl", "fail", "alpha", "dalpha", "dalpha_old")
+         "ctl", "fail", "alpha", "dalpha", "dalpha_old", "omega")
 FROZEN = 1
+# adaptive h: Newton iterations at most, and the relative change in h that ends them
+H_ITERATIONS = 30
+H_TOLERANCE = 1e-10
 # open: free ends with buffers; a buffer particle that drifts into the domain becomes
 # fluid (inflow), a fluid particle that leaves it becomes buffer (outflow)
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 3}
 
 
 def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.01,
-                cfl=0.3, cfl_force=0.25, alpha_u=1.0, delta=0.1, alpha_min=0.1, switch_sigma=0.1):
+                cfl=0.3, cfl_force=0.25, alpha_u=1.0, delta=0.1, alpha_min=0.1, switch_sigma=0.1, eta=1.2):
     """Compile the bodies for one scene specification; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
     continuity = "continuity-density" in terms
@@ -48,6 +51,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
     diffusion = "density-diffusion" in terms
     switch = "viscosity-switch" in terms
     divergence = continuity or switch
+    adaptive = "adaptive-h" in terms
     visc = physics.monaghan_viscosity if "monaghan-viscosity" in terms else physics.no_viscosity
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
@@ -126,16 +130,12 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             return 2
         return -1
 
-    @numba.njit
-    def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl):
-        """Summation density rho_i = sum_j m_j W(r_ij, h_ij), then the EOS. The pair
-        length h_ij = (h_i + h_j) / 2 is the one the forces use: with a gather length
-        h_i instead, a jump in h (equal masses across a density jump) unbalances the
-        pressure at the contact."""
-        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
-            return
-        hi = h[i]
-        acc = 0.0
+    @numba.njit(inline="always")
+    def gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i):
+        """sum_j m_j W(r_ij, h) and sum_j m_j dW/dh at particle i's own length h (the
+        adaptive-h gather; images across walls included)."""
+        rs = 0.0
+        drs = 0.0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
@@ -148,24 +148,78 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 for j in range(start, start + cell_count[cell]):
                     r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    hij = 0.5 * (hi + h[j])
-                    if d2 < (SUPPORT * hij) ** 2:
-                        acc += m[j] * w(math.sqrt(d2), hij)
+                    if d2 < (SUPPORT * hi) ** 2:
+                        r = math.sqrt(d2)
+                        wij = w(r, hi)
+                        rs += m[j] * wij
+                        drs -= m[j] * (dim * wij + r * dwdr(r, hi)) / hi
+        return rs, drs
+
+    @numba.njit
+    def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega):
+        """Summation density, then the EOS. Fixed h: rho_i = sum_j m_j W(r_ij, h_ij) with
+        the pair length h_ij = (h_i + h_j) / 2 the forces use (with a gather length h_i
+        instead, a jump in h unbalances the pressure at the contact). Adaptive h: h_i and
+        rho_i solved together, rho_i = sum_j m_j W(r_ij, h_i) = m_i (eta / h_i)^dim, by
+        Newton from the last step's h_i (capped so 2 h_i fits a cell), and the grad-h
+        factor omega_i = 1 + h_i / (dim rho_i) sum_j m_j dW/dh."""
+        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+            return
+        hi = h[i]
+        if adaptive:
+            cap = 1.0 / (SUPPORT * grid_f[dim])
+            for k in range(1, dim):
+                cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
+            rs, drs = 0.0, 0.0
+            for _ in range(H_ITERATIONS):
+                rs, drs = gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i)
+                target = m[i] * (eta / hi) ** dim
+                step = (rs - target) / (drs + dim * target / hi)
+                new = min(max(hi - step, 0.5 * hi), 2.0 * hi, cap)
+                done = abs(new - hi) <= H_TOLERANCE * hi
+                hi = new
+                if done:
+                    break
+            rs, drs = gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i)
+            h[i] = hi
+            omega[i] = 1.0 + hi / (dim * rs) * drs
+            acc = rs
+        else:
+            acc = 0.0
+            for img in range(images(i, pos, h, grid_f) if walls else 1):
+                mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
+                if mirror < 0:
+                    continue
+                for o in range(noff):
+                    cell = neighbour_cell(i, o, pos, grid_f, grid_i)
+                    if cell < 0:
+                        continue
+                    start = cell_start[cell]
+                    for j in range(start, start + cell_count[cell]):
+                        r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
+                        d2 = r0 * r0 + r1 * r1 + r2 * r2
+                        hij = 0.5 * (hi + h[j])
+                        if d2 < (SUPPORT * hij) ** 2:
+                            acc += m[j] * w(math.sqrt(d2), hij)
         rho[i] = acc
         p[i] = physics.pressure(acc, e[i], g)
         c[i] = physics.sound_speed(acc, p[i], g)
 
     @numba.njit
     def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha):
+               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha, omega):
         """Momentum and energy equations in Monaghan's symmetric form; where the scene
         asks for them the continuity equation, density diffusion (Molteni & Colagrossi
         2009, with the pair's h and mean sound speed), artificial conductivity and the
-        viscosity switch's rate (Morris & Monaghan 1997); the particle's step limit."""
+        viscosity switch's rate (Morris & Monaghan 1997); the particle's step limit. With
+        adaptive h, the pressure terms take each particle's own kernel and grad-h factor
+        (Springel & Hernquist 2002; Price 2012) and the energy equation its
+        P_i / (omega_i rho_i^2) form; dissipation uses the mean of the two gradients."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
         pri = pi / (rhoi * rhoi)
+        gri = pri / omega[i] if adaptive else pri
         a0 = 0.0
         a1 = 0.0
         a2 = 0.0
@@ -189,10 +243,16 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                     r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
                     hij = 0.5 * (hi + h[j])
-                    if d2 >= (SUPPORT * hij) ** 2 or d2 == 0.0:
+                    reach = max(hi, h[j]) if adaptive else hij
+                    if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
                         continue
                     r = math.sqrt(d2)
-                    f = dwdr(r, hij) / r  # grad_i W = f * (x_i - x_j)
+                    if adaptive:
+                        fi = dwdr(r, hi) / r
+                        fj = dwdr(r, h[j]) / r
+                        f = 0.5 * (fi + fj)
+                    else:
+                        f = dwdr(r, hij) / r  # grad_i W = f * (x_i - x_j)
                     vj0 = -vel[0, j] if mirror != 0 else vel[0, j]
                     v0 = vel[0, i] - vj0
                     v1 = vel[1, i] - vel[1, j] if dim > 1 else 0.0
@@ -203,11 +263,16 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                         pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, aij, beta * aij / alpha, eps)
                     else:
                         pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, alpha, beta, eps)
-                    coef = m[j] * (pri + p[j] / (rho[j] * rho[j]) + pij) * f
+                    if adaptive:
+                        grj = p[j] / (rho[j] * rho[j] * omega[j])
+                        coef = m[j] * (gri * fi + grj * fj + pij * f)
+                        dei += m[j] * (gri * fi + 0.5 * pij * f) * vr
+                    else:
+                        coef = m[j] * (pri + p[j] / (rho[j] * rho[j]) + pij) * f
+                        dei += 0.5 * coef * vr
                     a0 -= coef * r0
                     a1 -= coef * r1
                     a2 -= coef * r2
-                    dei += 0.5 * coef * vr
                     if conductivity:
                         dei += m[j] * physics.price_conductivity(ei, e[j], pi, p[j], rhoi, rho[j],
                                                                  alpha_u) * f * r

@@ -59,7 +59,8 @@ def build(bodies):
 
     @jit
     def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old):
+                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
+                 omega):
         """Sort, density + EOS, forces and the time-step reduction."""
         if ctl[DONE] != 0.0:
             return
@@ -68,10 +69,10 @@ def build(bodies):
                      keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old)
         if not continuity:
             for i in numba.prange(n):
-                density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
+                density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega)
         for i in numba.prange(n):
             forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-                   cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha)
+                   cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha, omega)
         dt_min = np.inf
         for i in range(n):
             if kind[i] != FROZEN:
@@ -81,7 +82,7 @@ def build(bodies):
     @jit
     def run_steps(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                   kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                  dalpha_old):
+                  dalpha_old, omega):
         n = pid.size
         codes = np.zeros(n, dtype=np.int64)
         for _ in range(steps):
@@ -91,7 +92,8 @@ def build(bodies):
                 advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
                         alpha, dalpha, dalpha_old)
             evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old)
+                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
+                     omega)
             for i in numba.prange(n):
                 codes[i] = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
                                    drho_old, kind, ctl, alpha, dalpha, dalpha_old)
@@ -102,9 +104,11 @@ def build(bodies):
 
     @numba.njit
     def init(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-             kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha, dalpha_old):
+             kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha, dalpha_old,
+             omega):
         evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old)
+                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
+                 omega)
         finish(ctl, fail)
 
     return init, run_steps

@@ -20,9 +20,9 @@ ONE_BLOCK_MAX = 4096
 KERNEL_ARGS = {
     "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
     "k_density": ("pos", "m", "h", "rho", "e", "p", "c", "kind", "cell_start", "cell_count", "grid_f",
-                  "grid_i", "ctl"),
+                  "grid_i", "ctl", "omega"),
     "k_forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind", "acc", "de", "drho", "dt_i",
-                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl", "alpha", "dalpha"),
+                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl", "alpha", "dalpha", "omega"),
     "k_advance": ("pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
                   "drho_old", "kind", "grid_f", "ctl", "alpha", "dalpha", "dalpha_old"),
     "k_correct": ("pid", "pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
@@ -240,18 +240,18 @@ def _build(bodies):
             keys[i] = cell_of(i, pos, grid_f, grid_i)
 
     @cuda.jit
-    def k_density(pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl):
+    def k_density(pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega):
         i = cuda.grid(1)
         if i < m.size:
-            density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
+            density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega)
 
     @cuda.jit
     def k_forces(pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                 grid_f, grid_i, ctl, alpha, dalpha):
+                 grid_f, grid_i, ctl, alpha, dalpha, omega):
         i = cuda.grid(1)
         if i < m.size:
             forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                   grid_f, grid_i, ctl, alpha, dalpha)
+                   grid_f, grid_i, ctl, alpha, dalpha, omega)
 
     @cuda.jit
     def k_advance(pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
@@ -282,7 +282,7 @@ def _build(bodies):
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                     dalpha_old, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                     dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
                      drho_old2, kind2, alpha2, dalpha_old2):
         """The whole time loop for a scene that one block can carry: the same bodies and
         the same stable sort as the launch-per-phase step, with block barriers between
@@ -322,12 +322,12 @@ def _build(bodies):
             cuda.syncthreads()
             if not continuity:
                 for i in range(t, n, nt):
-                    density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl)
+                    density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega)
                 cuda.syncthreads()
             mine = math.inf
             for i in range(t, n, nt):
                 forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                       grid_f, grid_i, ctl, alpha, dalpha)
+                       grid_f, grid_i, ctl, alpha, dalpha, omega)
                 if kind[i] != FROZEN:
                     mine = min(mine, dt_i[i])
             dt_min = _block_min(mine)

@@ -13,7 +13,7 @@ from sph import bodies as B
 from sph.kernels import KERNELS, SUPPORT
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
-         "artificial-conductivity", "density-diffusion", "viscosity-switch")
+         "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(B.BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -58,6 +58,7 @@ class Scene:
     delta: float = 0.1          # density diffusion strength
     alpha_min: float = 0.1      # viscosity switch: the floor alpha decays to
     switch_sigma: float = 0.1   # viscosity switch: decay rate in units of c / h
+    eta: float = 1.2            # adaptive h: h = eta (m / rho)^(1 / dim)
     frozen: np.ndarray = None
     name: str = "scene"
     full_domain_particles: int = 0  # the fluid count without trimming (0: not trimmed)
@@ -96,6 +97,8 @@ class Scene:
         for name in ("alpha", "beta", "eps", "alpha_u", "delta", "alpha_min", "switch_sigma"):
             if not getattr(self, name) >= 0.0:
                 bad(name, getattr(self, name), "must be >= 0")
+        if not self.eta > 0.0:
+            bad("eta", self.eta, "must be > 0")
         if self.kernel not in KERNELS:
             bad("kernel", self.kernel, f"must be one of {', '.join(KERNELS)}")
         if self.boundary not in BOUNDARIES:
@@ -110,6 +113,8 @@ class Scene:
                 bad("terms", list(self.terms), f"gas dynamics needs {required!r}")
         if "density-diffusion" in self.terms and "continuity-density" not in self.terms:
             bad("terms", list(self.terms), "density-diffusion acts on continuity-density only")
+        if "adaptive-h" in self.terms and "summation-density" not in self.terms:
+            bad("terms", list(self.terms), "adaptive-h is solved with summation-density")
         if "viscosity-switch" in self.terms:
             if "monaghan-viscosity" not in self.terms:
                 bad("terms", list(self.terms), "viscosity-switch needs monaghan-viscosity")
@@ -164,7 +169,7 @@ def initial_state(scene):
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
         "fail": np.array([B.NO_FAIL, 0], dtype=np.int64),
-        "alpha": np.full(n, float(scene.alpha)), "dalpha": z(n), "dalpha_old": z(n)}
+        "alpha": np.full(n, float(scene.alpha)), "dalpha": z(n), "dalpha_old": z(n), "omega": np.ones(n)}
 
 
 _BODIES = {}
@@ -173,12 +178,12 @@ _BODIES = {}
 def compiled_bodies(scene):
     key = (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
            scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force, scene.alpha_u, scene.delta,
-           scene.alpha_min, scene.switch_sigma)
+           scene.alpha_min, scene.switch_sigma, scene.eta)
     if key not in _BODIES:
         _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
                                      scene.gamma, scene.alpha, scene.beta, scene.eps, scene.cfl,
                                      scene.cfl_force, scene.alpha_u, scene.delta, scene.alpha_min,
-                                     scene.switch_sigma)
+                                     scene.switch_sigma, scene.eta)
     return _BODIES[key]
 
 

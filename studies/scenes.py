@@ -204,7 +204,10 @@ def build(problem, method, name=None):
         left = x < problem.x0
         for q, k in ((rho, 0), (v, 1), (p, 2)):
             q[:] = np.where(left, problem.left[k], problem.right[k])
-    h = np.full(x.size, float(method["h"]) if method["h"] else method["eta"] * float(spacing.max()))
+    if "adaptive-h" in method["terms"]:  # a first guess; the engine solves h with rho
+        h = method["eta"] * spacing
+    else:
+        h = np.full(x.size, float(method["h"]) if method["h"] else method["eta"] * float(spacing.max()))
     boundary, domain = method["boundary"], problem.domain
     if frozen.any():  # buffer ends: open boundaries at the fluid's initial extent
         half = 0.5 * spacing[~frozen]
@@ -217,6 +220,6 @@ def build(problem, method, name=None):
                  eps=float(method["eps"]), cfl=float(method["cfl"]),
                  cfl_force=float(method["cfl_force"]), alpha_u=float(method["alpha_u"]),
                  delta=float(method["delta"]), alpha_min=float(method["alpha_min"]),
-                 switch_sigma=float(method["switch_sigma"]), frozen=frozen, name=name or problem.name,
+                 switch_sigma=float(method["switch_sigma"]), eta=float(method["eta"]), frozen=frozen, name=name or problem.name,
                  full_domain_particles=full)
 

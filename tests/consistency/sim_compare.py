@@ -15,11 +15,13 @@ from studies import scenes
 
 CASES = {
     "sod-summation": ("sod", {"n": 200}, "summation", 20),
-    "wave-continuity-periodic": ("density-wave", {"n": 100}, "continuity", 10),
+    "wave-continuity-periodic": ("density-wave", {"n": 100, "terms": ["continuity-density", "momentum", "energy",
+                                                                      "monaghan-viscosity", "density-diffusion"]},
+                                 "continuity", 10),
     "walls-summation": ("sod", {"n": 100, "boundary": "walls"}, "summation", 10),
-    "sod-every-term": ("sod", {"n": 100, "terms": ["continuity-density", "momentum", "energy", "monaghan-viscosity",
-                                                   "density-diffusion", "viscosity-switch",
-                                                   "artificial-conductivity"]}, "continuity", 10),
+    "sod-every-term": ("sod", {"n": 100, "eta": 1.2, "terms": ["summation-density", "momentum", "energy",
+                                                               "monaghan-viscosity", "adaptive-h", "viscosity-switch",
+                                                               "artificial-conductivity"]}, "summation", 10),
 }
 
 
