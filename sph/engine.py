@@ -122,12 +122,17 @@ class Scene:
                 bad("alpha_min", self.alpha_min, f"the switch needs 0 <= alpha_min <= alpha = {self.alpha} > 0")
 
 
+# adaptive h may grow to this factor of the scene's largest initial h: the cells are made
+# that much larger (and the engine caps h there), so no neighbour is ever missed
+H_GROWTH = 2.0
+
+
 def _grid(scene):
     """Cell grid over the particles' box with cells no smaller than the kernel support.
     Particles that later leave the box are clamped into its edge cells, which keeps
     every pair within reach (see bodies.coord)."""
     dim = scene.dim
-    size = SUPPORT * float(np.max(scene.h))
+    size = SUPPORT * float(np.max(scene.h)) * (H_GROWTH if "adaptive-h" in scene.terms else 1.0)
     lo = np.empty(dim)
     ncell = np.empty(dim, dtype=np.int64)
     inv = np.empty(dim)

@@ -71,3 +71,51 @@ def test_bad_term_combinations_are_named(terms, field, value, match):
     kw = {field: value} if field else {}
     with pytest.raises(engine.SceneError, match=match):
         _scene(terms, **kw)
+
+
+def _cubic(q):
+    return np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0)) * 2 / 3
+
+
+def _dcubic(q):
+    return np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0)) * 2 / 3
+
+
+def test_adaptive_h_solves_density_and_grad_h_forces():
+    """40 particles on a jittered lattice with free ends: the engine's h_i, rho_i and
+    omega_i against the defining equations evaluated over all pairs, and the grad-h
+    accelerations and energy rates (no viscosity: particles at rest) likewise."""
+    rng = np.random.default_rng(7)
+    n, dx, eta = 40, 0.025, 1.2
+    x = np.arange(n) * dx + rng.uniform(-0.2, 0.2, n) * dx
+    m = np.full(n, dx)
+    e = rng.uniform(1.0, 2.0, n)
+    scene = engine.Scene(pos=x[None, :], vel=np.zeros((1, n)), rho=np.ones(n), e=e, m=m,
+                         h=np.full(n, eta * dx), gamma=1.4, t_end=1.0, domain=(-0.1, 1.1), eta=eta,
+                         terms=("summation-density", "momentum", "energy", "adaptive-h"))
+    scene.validate()
+    be = CpuBackend(engine.compiled_bodies(scene), n, engine.STATE)
+    be.load(engine.initial_state(scene))
+    be.init()
+    got = engine._sorted(be.fetch(("pid", "pos", "rho", "h", "omega", "acc", "de")))
+    xs, h, rho, omega = got["pos"][0], got["h"], got["rho"], got["omega"]
+    d = xs[:, None] - xs[None, :]
+    r = np.abs(d)
+    q = r / h[:, None]
+    w = _cubic(q) / h[:, None]
+    dwdr = _dcubic(q) / h[:, None] ** 2
+    np.testing.assert_allclose(rho, (m[None, :] * w).sum(axis=1), rtol=1e-12)
+    np.testing.assert_allclose(rho, m * eta / h, rtol=1e-9)  # the h-rho relation, 1D
+    dwdh = -(w + r * dwdr) / h[:, None]
+    np.testing.assert_allclose(omega, 1 + h / rho * (m[None, :] * dwdh).sum(axis=1), rtol=1e-12)
+    assert np.ptp(h) > 0.05 * h.mean()  # the lattice's jitter and free ends do vary h
+    # forces: a_i = -sum_j m_j [P_i / (omega_i rho_i^2) F_ij(h_i) + P_j / (omega_j rho_j^2) F_ij(h_j)] x_ij
+    p = 0.4 * rho * e
+    g = p / (omega * rho**2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fi = np.where(r > 0, dwdr / r, 0.0)
+        fj = np.where(r > 0, _dcubic(r / h[None, :]) / h[None, :] ** 2 / r, 0.0)
+    acc = -(m[None, :] * (g[:, None] * fi + g[None, :] * fj) * d).sum(axis=1)
+    scale = np.abs(acc).max()
+    np.testing.assert_allclose(got["acc"][0], acc, rtol=1e-10, atol=1e-12 * scale)
+    np.testing.assert_allclose(got["de"], 0.0, atol=1e-14)  # at rest: no work done
