@@ -19,9 +19,9 @@ from studies import mesh, norms, particles, problems, scenes, study as S
 from studies.errors import InputError
 from studies.solution import FIELDS, make_solution, volumes, write_netcdf
 
-STATUSES = ("ok", "large-error", "failed")
+STATUSES = ("ok", "large-error", "failed", "skipped")
 MESH = ("godunov", "muscl")
-_TOP = {"description", "problems", "resolution", "resolution_for", "bound", "bounds", "variants", "mesh"}
+_TOP = {"description", "problems", "resolution", "resolution_for", "bound", "bounds", "variants", "mesh", "skip"}
 
 
 def parse(data, name="<matrix>"):
@@ -61,9 +61,16 @@ def parse(data, name="<matrix>"):
         methods[solver] = (solver, {})
     if not methods:
         raise InputError("variants, mesh: the matrix has no methods")
+    skip = {}
+    for k, item in enumerate(data.get("skip", [])):
+        if not isinstance(item, dict) or set(item) != {"problem", "method", "why"}:
+            raise InputError(f"skip[{k}] = {item!r}: must be {{problem, method, why}}")
+        if item["problem"] not in probs or item["method"] not in methods:
+            raise InputError(f"skip[{k}]: {item['problem']!r} / {item['method']!r} is not a cell of the matrix")
+        skip[(item["problem"], item["method"])] = str(item["why"])
     return {"name": name, "problems": probs, "methods": methods,
             "resolution": {p: per.get(p, resolution) for p in probs},
-            "bound": {p: float(bounds.get(p, bound)) for p in probs},
+            "bound": {p: float(bounds.get(p, bound)) for p in probs}, "skip": skip,
             "description": str(data.get("description", ""))}
 
 
@@ -144,6 +151,10 @@ def run(matrix, out, backend="auto"):
     for i, pname in enumerate(pnames):
         for j, mname in enumerate(mnames):
             _, over = matrix["methods"][mname]
+            if (pname, mname) in matrix["skip"]:
+                status[i, j], message[i, j] = "skipped", matrix["skip"][(pname, mname)]
+                progress.step(f"{pname} / {mname}: skipped ({message[i, j]})", skipped=True)
+                continue
             path = store / f"{_key(matrix['problems'][pname], mname, over, matrix['resolution'][pname], code, backend)}.nc"
             if path.exists():
                 progress.step(f"{pname} / {mname}: already in the store", skipped=True)
@@ -176,17 +187,21 @@ def table(ds):
     methods = [str(m) for m in ds.method.values]
     width = max(12, *(len(m) for m in methods))
     lines = [f"{'problem':20s} " + " ".join(f"{m:>{width}s}" for m in methods)]
-    marks = {"ok": "", "large-error": "!", "failed": ""}
+    marks = {"ok": "", "large-error": "!"}
     for i, p in enumerate(ds.problem.values):
         cells = []
         for j in range(len(methods)):
             st = str(ds.status.values[i, j])
-            cells.append("FAILED" if st == "failed" else f"{ds.rel_L1_rho.values[i, j]:.2e}{marks[st]}")
+            if st in ("failed", "skipped"):
+                cells.append(st.upper())
+            else:
+                cells.append(f"{ds.rel_L1_rho.values[i, j]:.2e}{marks[st]}")
         lines.append(f"{str(p):20s} " + " ".join(f"{c:>{width}s}" for c in cells))
-    lines.append("relative L1(rho); '!' above the problem's bound; FAILED: stopped with a named error")
+    lines.append("relative L1(rho); '!' above the problem's bound; FAILED: stopped with a named error; "
+                 "SKIPPED: not run, for the reason given")
     for i, p in enumerate(ds.problem.values):
         for j, m in enumerate(methods):
-            if str(ds.status.values[i, j]) == "failed":
+            if str(ds.status.values[i, j]) in ("failed", "skipped"):
                 lines.append(f"  {p} / {m}: {ds.message.values[i, j]}")
     return "\n".join(lines)
 
@@ -210,17 +225,18 @@ def plot(ds, path):
     code = np.vectorize(STATUSES.index)(ds.status.values)
     np_, nm = code.shape
     fig, ax = plt.subplots(figsize=(1.25 * nm + 2.5, 0.55 * np_ + 1.8))
-    ax.imshow(code, cmap=ListedColormap(["#7fc97f", "#fdc086", "#f0027f"]), vmin=0, vmax=2, aspect="auto")
+    ax.imshow(code, cmap=ListedColormap(["#7fc97f", "#fdc086", "#f0027f", "#d9d9d9"]), vmin=0, vmax=3,
+              aspect="auto")
     for i in range(np_):
         for j in range(nm):
-            text = (_short(str(ds.message.values[i, j])) if code[i, j] == 2
-                    else f"{ds.rel_L1_rho.values[i, j]:.1e}")
+            text = {2: _short(str(ds.message.values[i, j])), 3: "not run"}.get(
+                code[i, j], f"{ds.rel_L1_rho.values[i, j]:.1e}")
             ax.text(j, i, text, ha="center", va="center", fontsize=8)
     ax.set_xticks(range(nm), [str(m) for m in ds.method.values], rotation=30, ha="right")
     ax.set_yticks(range(np_), [f"{p} ({int(r)}; {b:g})" for p, r, b in
                                zip(ds.problem.values, ds.resolution.values, ds.bound.values)])
     ax.set_title("Stability matrix: relative L1(rho) over the window\n"
-                 "green: within bound, amber: above bound, red: stopped with a named failure; "
+                 "green: within bound, amber: above bound, red: stopped with a named failure, grey: not run; "
                  "rows: problem (resolution; bound)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
