@@ -29,8 +29,12 @@ def _report_solution(sol, problem, args, label):
 def _reference(args):
     from studies import mesh
     problem = problems.load(args.problem)
+    if args.backend == "cuda":
+        from sph.engine import cuda_available
+        if not cuda_available():
+            raise InputError("backend = 'cuda': no CUDA GPU is available on this machine")
     sol = mesh.run_reference(problem, args.solver, args.cells, flux=args.flux, limiter=args.limiter,
-                             cfl=args.cfl)
+                             cfl=args.cfl, backend=args.backend)
     _report_solution(sol, problem, args, f"{args.solver}, {args.cells} cells")
 
 
@@ -60,6 +64,8 @@ def build_parser():
     ref.add_argument("--flux", choices=("hllc", "exact"), default="hllc")
     ref.add_argument("--limiter", choices=("minmod", "vanleer", "mc"), default="mc")
     ref.add_argument("--cfl", type=float, default=0.9)
+    ref.add_argument("--backend", choices=("cpu", "cuda"), default="cpu",
+                     help="where Godunov / MUSCL-Hancock run")
     _output_args(ref)
     ref.set_defaults(func=_reference)
     from studies import bench, report, run_cli, seed, study_cli

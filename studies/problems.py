@@ -1,10 +1,13 @@
 """Problems: the physics only, as TOML data files in `studies/problems/`, one per file.
 
 A problem names its initial state, domain, gamma, boundaries, end time, analysis window
-and its exact reference. Two kinds exist: `riemann` (left and right states, each given
-by rho, v and p or e, and a jump position x0; exact reference: the Riemann solver) and
+and its reference. Three kinds exist: `riemann` (left and right states, each given by
+rho, v and p or e, and a jump position x0; exact reference: the Riemann solver),
 `density-wave` (a sinusoidal density advected at uniform v and p on a periodic domain;
-exact reference: the translated initial profile). Unknown keys are rejected.
+exact reference: the translated initial profile) and `piecewise` (regions of constant
+state, a region's density optionally times 1 + a sin(k x); reference: MUSCL-Hancock on
+`reference_cells` cells, computed once per process and interpolated, which is a
+reference, not an exact solution). Unknown keys are rejected.
 """
 from dataclasses import dataclass, field
 import math
@@ -19,7 +22,9 @@ from studies.errors import InputError
 CATALOG = Path(__file__).parent / "problems"
 BOUNDARIES = ("transmissive", "reflective", "periodic")
 _COMMON = {"name", "description", "kind", "gamma", "domain", "t_end", "window", "boundary", "source"}
-_KEYS = {"riemann": _COMMON | {"x0", "left", "right"}, "density-wave": _COMMON | {"wave"}}
+_KEYS = {"riemann": _COMMON | {"x0", "left", "right"}, "density-wave": _COMMON | {"wave"},
+         "piecewise": _COMMON | {"regions", "reference_cells"}}
+_REFERENCES = {}
 _WAVE_KEYS = {"rho0", "amplitude", "wavenumber", "v", "p"}
 
 
@@ -38,10 +43,13 @@ class Problem:
     left: tuple = ()    # (rho, v, p)
     right: tuple = ()
     wave: dict = field(default_factory=dict)
+    regions: tuple = ()  # (to, rho, v, p, sine amplitude, sine wavenumber) per region
+    reference_cells: int = 0
 
     @property
     def reference(self):
-        return "exact-riemann" if self.kind == "riemann" else "analytic"
+        return {"riemann": "exact-riemann", "density-wave": "analytic"}.get(
+            self.kind, f"muscl-hancock-{self.reference_cells}-cells")
 
     def initial(self, x):
         """Primitive (rho, v, p) at positions x, shape (3, len(x))."""
@@ -50,6 +58,14 @@ class Problem:
             left = np.array(self.left)[:, None]
             right = np.array(self.right)[:, None]
             return np.where(x[None, :] < self.x0, left, right)
+        if self.kind == "piecewise":
+            out = np.empty((3, x.size))
+            which = np.searchsorted([r[0] for r in self.regions], x, side="right").clip(0, len(self.regions) - 1)
+            for k, (_, rho, v, p, amp, wavenumber) in enumerate(self.regions):
+                sel = which == k
+                out[0, sel] = rho * (1.0 + amp * np.sin(wavenumber * x[sel]))
+                out[1, sel], out[2, sel] = v, p
+            return out
         return self._wave(x, 0.0)
 
     def exact(self, x, t):
@@ -57,8 +73,24 @@ class Problem:
         x = np.asarray(x, dtype=np.float64)
         if self.kind == "riemann":
             return riemann.sample(x, t, self.left, self.right, self.gamma, self.x0)
+        if self.kind == "piecewise":
+            rho, v, p = self.initial(x) if t == 0.0 else self._mesh_reference(x, t)
+            return {"rho": rho, "v": v, "p": p, "e": p / ((self.gamma - 1.0) * rho)}
         rho, v, p = self._wave(x, t)
         return {"rho": rho, "v": v, "p": p, "e": p / ((self.gamma - 1.0) * rho)}
+
+    def _mesh_reference(self, x, t):
+        from reference import finite_volume
+        key = (self.name, self.regions, self.gamma, self.domain, self.boundary, t, self.reference_cells)
+        if key not in _REFERENCES:
+            a, b = self.domain
+            dx = (b - a) / self.reference_cells
+            centres = a + dx * (np.arange(self.reference_cells) + 0.5)
+            run = finite_volume.solve(self.initial(centres), dx, t, self.gamma,
+                                      boundary=(self.boundary, self.boundary))
+            _REFERENCES[key] = (centres, run["w"])
+        centres, w = _REFERENCES[key]
+        return np.array([np.interp(x, centres, q) for q in w])
 
     def _wave(self, x, t):
         w = self.wave
@@ -135,6 +167,9 @@ def parse(data, name="<problem>"):
             raise InputError(f"x0 = {x0}: must lie inside domain = {list(domain)}")
         return Problem(x0=x0, left=_state(data.get("left"), "left", gamma),
                        right=_state(data.get("right"), "right", gamma), **common)
+    if kind == "piecewise":
+        return Problem(regions=_regions(data.get("regions"), domain, gamma),
+                       reference_cells=_cells(data.get("reference_cells", 8000)), **common)
     wave = data.get("wave")
     if not isinstance(wave, dict):
         raise InputError("wave: missing table with rho0, amplitude, wavenumber, v, p")
@@ -150,6 +185,41 @@ def parse(data, name="<problem>"):
     if not abs(values["amplitude"]) < 1.0:
         raise InputError(f"wave.amplitude = {values['amplitude']}: |amplitude| must be < 1")
     return Problem(wave=values, **common)
+
+
+def _regions(regions, domain, gamma):
+    if not isinstance(regions, list) or not regions:
+        raise InputError("regions: missing list of {to, rho, v, p or e} tables")
+    out, last = [], domain[0]
+    for k, r in enumerate(regions):
+        where = f"regions[{k}]."
+        if not isinstance(r, dict):
+            raise InputError(f"regions[{k}]: must be a table")
+        state = {q: r[q] for q in ("rho", "v", "p", "e") if q in r}
+        unknown = set(r) - {"to", "rho", "v", "p", "e", "sine"}
+        if unknown:
+            raise InputError(f"{where}{sorted(unknown)[0]}: unknown key")
+        to = _number(r, "to", where)
+        if not last < to <= domain[1]:
+            raise InputError(f"{where}to = {to}: regions must end in increasing order inside the domain")
+        rho, v, p = _state(state, f"regions[{k}]", gamma)
+        sine = r.get("sine", {"amplitude": 0.0, "wavenumber": 0.0})
+        if not isinstance(sine, dict) or set(sine) != {"amplitude", "wavenumber"}:
+            raise InputError(f"{where}sine = {sine!r}: must be {{amplitude, wavenumber}}")
+        amp = _number(sine, "amplitude", f"{where}sine.")
+        if not abs(amp) < 1.0:
+            raise InputError(f"{where}sine.amplitude = {amp}: |amplitude| must be < 1")
+        out.append((to, rho, v, p, amp, _number(sine, "wavenumber", f"{where}sine.")))
+        last = to
+    if last != domain[1]:
+        raise InputError(f"regions[{len(regions) - 1}].to = {last}: the last region must end at {domain[1]}")
+    return tuple(out)
+
+
+def _cells(value):
+    if isinstance(value, bool) or not isinstance(value, int) or value < 100:
+        raise InputError(f"reference_cells = {value!r}: must be an integer >= 100")
+    return value
 
 
 def names():

@@ -188,10 +188,41 @@ def _wave_positions(problem, n):
     return x, total / n
 
 
+def _piecewise_positions(problem, method):
+    """Equal masses placed by inverting the cumulative mass of the initial density (so a
+    region's spacing is m / rho there), with buffer ends like the Riemann lattice's:
+    frozen continuations of the end states, two supports plus the end flow's drift."""
+    a, b = problem.domain
+    grid = np.linspace(a, b, 400 * method["n"] + 1)
+    rho = problem.initial(grid)[0]
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(grid))])
+    mass = cum[-1] / method["n"]
+    x = np.interp((np.arange(method["n"]) + 0.5) * mass, cum, grid)
+    spacing = mass / problem.initial(x)[0]
+    frozen = np.zeros(x.size, bool)
+    if method["boundary"] == "buffer":
+        h = method["h"] or method["eta"] * float(spacing.max())
+        ends = []
+        for edge, sign in ((a, -1.0), (b, 1.0)):
+            rho_e, v_e, _ = problem.initial(np.array([edge]))[:, 0]
+            dx = mass / rho_e
+            k = np.arange(1, math.ceil((2 * SUPPORT * h + abs(v_e) * problem.t_end) / dx) + 1)
+            ends.append(edge + sign * (k - 0.5) * dx)
+        x = np.concatenate([ends[0][::-1], x, ends[1]])
+        frozen = np.concatenate([np.ones(ends[0].size, bool), frozen, np.ones(ends[1].size, bool)])
+        spacing = mass / problem.initial(x)[0]
+    return x, spacing, frozen, mass
+
+
 def build(problem, method, name=None):
     """The engine Scene for a problem and a method dict."""
     if problem.kind == "riemann":
         x, spacing, frozen, mass, full = _lattice(problem, method)
+    elif problem.kind == "piecewise":
+        if method["domain"] == "auto":
+            raise InputError("domain = 'auto': only for Riemann problems")
+        x, spacing, frozen, mass = _piecewise_positions(problem, method)
+        full = int((~frozen).sum())
     else:
         if method["domain"] == "auto":
             raise InputError("domain = 'auto': only for Riemann problems (a periodic wave fills its box)")
