@@ -257,6 +257,8 @@ def _build(bodies):
     def k_advance(pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
                   alpha, dalpha, dalpha_old):
         i = cuda.grid(1)
+        if i == 0 and ctl[DONE] == 0.0:  # this step's reduction starts afresh; the last one's
+            ctl[DT_MIN] = math.inf       # minimum stayed readable, as on the CPU
         if i < rho.size:
             advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
                     alpha, dalpha, dalpha_old)
@@ -275,18 +277,17 @@ def _build(bodies):
     def k_finish(ctl, fail):
         if cuda.grid(1) == 0:
             finish(ctl, fail)
-            ctl[DT_MIN] = math.inf
 
     continuity = bodies["continuity"]
 
-    @cuda.jit(**ONE_BLOCK_JIT)
-    def k_block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+    @cuda.jit(device=True)
+    def block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
                      dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
                      drho_old2, kind2, alpha2, dalpha_old2):
-        """The whole time loop for a scene that one block can carry: the same bodies and
-        the same stable sort as the launch-per-phase step, with block barriers between
-        phases instead of launches, so `steps` steps cost one launch."""
+        """The whole time loop of one scene in one block: the same bodies and the same
+        stable sort as the launch-per-phase step, with block barriers between phases
+        instead of launches, so `steps` steps cost one launch."""
         t, nt, n = cuda.threadIdx.x, cuda.blockDim.x, pid.size
         ncell = cell_count.size
         for _ in range(steps):
@@ -340,10 +341,39 @@ def _build(bodies):
             if t == 0:
                 ctl[DT_MIN] = dt_min
                 finish(ctl, fail)
-                ctl[DT_MIN] = math.inf
             cuda.syncthreads()
 
-    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish, k_block_loop
+    @cuda.jit(**ONE_BLOCK_JIT)
+    def k_block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                     dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                     drho_old2, kind2, alpha2, dalpha_old2):
+        block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                   kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                   dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                   drho_old2, kind2, alpha2, dalpha_old2)
+
+    @cuda.jit(**ONE_BLOCK_JIT)
+    def k_batch_loop(steps, offsets, cell_offsets, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old,
+                     drho, drho_old, kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha,
+                     dalpha, dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                     de_old2, drho_old2, kind2, alpha2, dalpha_old2):
+        """Many scenes at once, one block each: block b runs the time loop of case b on
+        its slices of the concatenated arrays (particles offsets[b]:offsets[b + 1], cells
+        cell_offsets[b]:cell_offsets[b + 1], row b of the per-case control arrays), so
+        the cases share launches and nothing else."""
+        b = cuda.blockIdx.x
+        lo, hi = offsets[b], offsets[b + 1]
+        cl, ch = cell_offsets[b], cell_offsets[b + 1]
+        block_loop(steps, pid[lo:hi], pos[:, lo:hi], vel[:, lo:hi], acc[:, lo:hi], acc_old[:, lo:hi], m[lo:hi],
+                   h[lo:hi], rho[lo:hi], e[lo:hi], p[lo:hi], c[lo:hi], de[lo:hi], de_old[lo:hi], drho[lo:hi],
+                   drho_old[lo:hi], kind[lo:hi], keys[lo:hi], cell_start[cl:ch], cell_count[cl:ch], dt_i[lo:hi],
+                   grid_f[b], grid_i[b], ctl[b], fail[b], alpha[lo:hi], dalpha[lo:hi], dalpha_old[lo:hi],
+                   omega[lo:hi], order[lo:hi], cursor[cl:ch], pid2[lo:hi], pos2[:, lo:hi], vel2[:, lo:hi],
+                   acc_old2[:, lo:hi], m2[lo:hi], h2[lo:hi], rho2[lo:hi], e2[lo:hi], p2[lo:hi], c2[lo:hi],
+                   de_old2[lo:hi], drho_old2[lo:hi], kind2[lo:hi], alpha2[lo:hi], dalpha_old2[lo:hi])
+
+    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish, k_block_loop, k_batch_loop
 
 
 class CudaBackend:
@@ -355,7 +385,7 @@ class CudaBackend:
         if "cuda" not in bodies:  # compiled once per scene specification, reused by later runs
             bodies["cuda"] = _build(bodies)
         (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
-         self.k_finish, self.k_block_loop) = bodies["cuda"]
+         self.k_finish, self.k_block_loop, _) = bodies["cuda"]
         self.one_block = n <= ONE_BLOCK_MAX
         dev = cuda.get_current_device()
         name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name

@@ -180,10 +180,15 @@ def initial_state(scene):
 _BODIES = {}
 
 
-def compiled_bodies(scene):
-    key = (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
+def compile_key(scene):
+    """What the compiled bodies depend on: scenes with equal keys share them."""
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
            scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force, scene.alpha_u, scene.delta,
            scene.alpha_min, scene.switch_sigma, scene.eta)
+
+
+def compiled_bodies(scene):
+    key = compile_key(scene)
     if key not in _BODIES:
         _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
                                      scene.gamma, scene.alpha, scene.beta, scene.eps, scene.cfl,
@@ -252,7 +257,7 @@ def run(scene, backend="auto", check_every=64, snapshots=0):
             be.run_steps(check_every)
             ctl, fail = be.control()
             if fail[0] != B.NO_FAIL:
-                raise _failure(fail, ctl, host, be.fetch(OUTPUT + ("ctl",), good))
+                raise _failure(fail, ctl, be.fetch(OUTPUT + ("ctl",), good))
             if ctl[B.DONE] != 0.0:
                 break
             good = be.checkpoint()
@@ -265,15 +270,19 @@ def run(scene, backend="auto", check_every=64, snapshots=0):
             "backend": be.name, "device": be.device, "frames": frames}
 
 
-def _failure(fail, ctl, host, good):
+def describe_failure(fail, ctl):
+    """What went bad, where and when, from the fail and control slots."""
     code = int(fail[0])
     if code == B.DT_FAIL:
-        what = f"time step collapsed below {host['ctl'][B.DT_FLOOR]:.3g}"
+        what = f"time step collapsed below {ctl[B.DT_FLOOR]:.3g}"
     else:
         what = f"non-finite or non-positive {B.FIELDS[code % 8 - 1]} of particle {code // 8}"
+    return f"{what} at step {int(fail[1])}, t = {ctl[B.T]:.6g}"
+
+
+def _failure(fail, ctl, good):
     t_good = float(good.pop("ctl")[B.T])
-    msg = (f"{what} at step {int(fail[1])}, t = {ctl[B.T]:.6g}; "
-           f"last good state: t = {t_good:.6g}")
+    msg = f"{describe_failure(fail, ctl)}; last good state: t = {t_good:.6g}"
     return SimulationError(msg, _sorted(good), t_good, int(fail[1]))
 
 

@@ -5,6 +5,8 @@ No GPU here: device functions ask the current device for its compute capability,
 test supplies one (9.0) in its place."""
 import types
 
+import numpy as np
+
 import numba.cuda.dispatcher as dispatcher
 import pytest
 from numba import config, cuda, typeof
@@ -51,8 +53,16 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra):
     loop_types = ((typeof(1),) + tuple(typeof(host[k]) for k in sph_cuda.STATE)
                   + (typeof(host["keys"]), typeof(host["cell_start"]))
                   + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
-    ptx, _ = cuda.compile_ptx(built[-1].py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
+    ptx, _ = cuda.compile_ptx(built[-2].py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
     assert ".maxntid 1024" in ptx and "bar.sync" in ptx
+    # the batch loop: the same with offsets first and the per-case arrays stacked
+    stacked = {k: np.stack([host[k]] * 2) for k in ("grid_f", "grid_i", "ctl", "fail")}
+    batch_types = ((typeof(1), typeof(host["keys"]), typeof(host["keys"]))
+                   + tuple(typeof(stacked.get(k, host[k])) for k in sph_cuda.STATE)
+                   + (typeof(host["keys"]), typeof(host["cell_start"]))
+                   + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
+    ptx, _ = cuda.compile_ptx(built[-1].py_func, batch_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
+    assert ".maxntid 1024" in ptx and "%ctaid.x" in ptx
 
 
 def test_shared_kernels_compile_for_sm90():

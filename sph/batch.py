@@ -1,0 +1,95 @@
+"""Batched sweeps on the GPU: many small scenes advanced together, one block each, in
+one launch per `check_every` steps (`k_batch_loop`).
+
+Scenes batch together when they compile to the same bodies (same terms, kernel, gamma
+and coefficients) and each fits one block. Each case keeps its own particles, cells and
+control values, so it is isolated from the others: it runs the same code on the same
+numbers as alone in the one-block loop, and a case that fails stops alone."""
+import time
+
+import numpy as np
+
+from sph import bodies as B
+from sph import engine
+
+PER_CASE = ("grid_f", "grid_i", "ctl", "fail")   # stacked: one row per case
+PER_CELL = ("cell_start", "cell_count")          # concatenated along cells
+
+
+def batch_key(scene):
+    """Scenes with equal keys can share a batch."""
+    from sph.cuda import ONE_BLOCK_MAX
+    if scene.n > ONE_BLOCK_MAX:
+        return None
+    return engine.compile_key(scene) + (scene.dim,)
+
+
+def run_batch(scenes, check_every=64):
+    """Advance every scene to its t_end together. Returns one entry per scene, in order:
+    the dict engine.run returns (wall_s: the batch's time loop over the number of cases;
+    batch_wall_s, batch_size) or the SimulationError that stopped it."""
+    from numba import cuda
+    from sph.cuda import PERMUTED, SCAN_THREADS, CudaBackend
+    keys = {batch_key(s) for s in scenes}
+    if len(keys) != 1 or None in keys:
+        raise engine.SceneError("scenes: a batch needs scenes of one compiled specification, "
+                                "each small enough for one block")
+    for s in scenes:
+        s.validate()
+    bodies = engine.compiled_bodies(scenes[0])
+    start = time.perf_counter()
+    inits = []
+    for s in scenes:  # the first evaluation, as a lone run makes it (this also compiles)
+        be = CudaBackend(bodies, s.n)
+        be.load(engine.initial_state(s))
+        be.init()
+        inits.append(be.fetch(B.STATE))
+    kernel = bodies["cuda"][-1]
+    compile_s = time.perf_counter() - start
+    offsets = np.cumsum([0] + [s.n for s in scenes]).astype(np.int64)
+    cell_offsets = np.cumsum([0] + [h["cell_count"].size for h in inits]).astype(np.int64)
+    dev = {}
+    for name in B.STATE:
+        parts = [h[name] for h in inits]
+        joined = np.stack(parts) if name in PER_CASE else np.concatenate(parts, axis=-1)
+        dev[name] = cuda.to_device(np.ascontiguousarray(joined))
+    spare = {k: cuda.device_array_like(dev[k]) for k in PERMUTED}
+    order = cuda.device_array(int(offsets[-1]), dtype=np.int64)
+    cursor = cuda.device_array(int(cell_offsets[-1]), dtype=np.int64)
+    d_off, d_cells = cuda.to_device(offsets), cuda.to_device(cell_offsets)
+    start = time.perf_counter()
+    while True:
+        kernel[len(scenes), SCAN_THREADS](check_every, d_off, d_cells, *[dev[k] for k in B.STATE], order, cursor,
+                                          *[spare[k] for k in PERMUTED])
+        if (dev["ctl"].copy_to_host()[:, B.DONE] != 0.0).all():
+            break
+    cuda.synchronize()
+    wall = time.perf_counter() - start
+    host = {k: dev[k].copy_to_host() for k in engine.OUTPUT + ("ctl", "fail")}
+    name = CudaBackend(bodies, scenes[0].n).device
+    out = []
+    for b, s in enumerate(scenes):
+        lo, hi = offsets[b], offsets[b + 1]
+        state = engine._sorted({k: host[k][..., lo:hi] for k in engine.OUTPUT})
+        ctl, fail = host["ctl"][b], host["fail"][b]
+        if fail[0] != B.NO_FAIL:  # the batch keeps no last good state: this is the state at the stop
+            out.append(engine.SimulationError(f"{engine.describe_failure(fail, ctl)} (batched)", state,
+                                              float(ctl[B.T]), int(fail[1])))
+            continue
+        out.append({"state": state, "t": float(ctl[B.T]), "steps": int(ctl[B.STEPS]),
+                    "wall_s": wall / len(scenes), "batch_wall_s": wall, "batch_size": len(scenes),
+                    "compile_s": compile_s, "backend": "cuda", "device": name, "frames": []})
+    return out
+
+
+def groups(scenes):
+    """Indices of the scenes grouped into batches (lists), and those that cannot batch."""
+    by_key, alone = {}, []
+    for k, s in enumerate(scenes):
+        key = batch_key(s)
+        if key is None:
+            alone.append(k)
+        else:
+            by_key.setdefault(key, []).append(k)
+    return list(by_key.values()), alone
+

@@ -1,0 +1,45 @@
+"""Batched sweeps: three Sod scenes of different sizes advanced together in the batch
+kernel give the same numbers (1e-12) and step counts as each run alone, and the CUDA
+time loop (engine.run) agrees with the CPU's; under numba's simulator, in a separate
+process."""
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+import pytest
+
+from sph import batch, engine
+from studies import scenes
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def result():
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
+    run = subprocess.run([sys.executable, str(ROOT / "tests/consistency/batch_sim_compare.py")],
+                         env=env, capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert run.returncode == 0, run.stderr[-3000:]
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+def test_batched_cases_match_lone_runs(result):
+    steps = [r["steps"][2] for r in result.values()]
+    assert len(set(steps)) == 3  # each case kept its own time step
+    for n, r in result.items():
+        assert r["batch_size"] == 3
+        assert r["steps"][0] == r["steps"][1] == r["steps"][2] > 1, n
+        assert r["batch_vs_alone"] <= 1e-12, n
+        assert r["cuda_vs_cpu"] <= 1e-12, n
+
+
+def test_mixed_specifications_do_not_batch():
+    a = scenes.build(*scenes.method_for("sod", {"n": 100}))
+    b = scenes.build(*scenes.method_for("sod", {"n": 100, "alpha": 0.5}))
+    assert batch.batch_key(a) != batch.batch_key(b)
+    with pytest.raises(engine.SceneError, match="one compiled specification"):
+        batch.run_batch([a, b])
+    groups, alone = batch.groups([a, b, a])
+    assert sorted(map(sorted, groups)) == [[0, 2], [1]] and alone == []
