@@ -74,9 +74,28 @@ def speed_vs_error(particles_n=(400, 800, 1600, 3200, 6400, 12800), cells=(100, 
     return rows
 
 
+def batched_throughput(cases=32):
+    """Seed-sized Sod scenes (600 to 1000 particles) to t = 0.2: one after another in
+    the one-block loop, against all together in one batch; cases per second of each,
+    and the largest difference of the batched results from the lone ones."""
+    from sph import batch
+    built = [scenes.build(*scenes.method_for("sod", {"n": int(n)})) for n in np.linspace(600, 1000, cases)]
+    batch.run_batch(built[:2])  # compiles the batch kernel
+    alone = [engine.run(s, backend="cuda") for s in built]
+    together = batch.run_batch(built)
+    diff = max(float(np.max(np.abs(a["state"]["rho"] - b["state"]["rho"]) / a["state"]["rho"]))
+               for a, b in zip(alone, together))
+    sequential = sum(a["wall_s"] for a in alone)
+    return {"cases": cases, "sequential_s": sequential, "batch_s": together[0]["batch_wall_s"],
+            "speedup": sequential / together[0]["batch_wall_s"], "max_rel_diff_rho": diff,
+            "steps": [a["steps"] for a in alone]}
+
+
 if __name__ == "__main__":
     outdir = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
     result = {"host": platform.node(), "seed": compare_seed()}
+    (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+    result["batched"] = batched_throughput()
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     result["speed_vs_error"] = speed_vs_error()
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
@@ -86,6 +105,9 @@ if __name__ == "__main__":
             d = r["max_rel_diff"].get(path)
             worst = f"max rel diff from cpu {max(d.values()):.2e}" if d else ""
             print(f"  {path:12s} time loop median {median * 1e3:9.3f} ms  compile {r['compile_s'][path]:6.2f} s  {worst}")
+    b = result["batched"]
+    print(f"batched sweep: {b['cases']} cases, one after another {b['sequential_s']:.4f} s, batched "
+          f"{b['batch_s']:.4f} s, speedup {b['speedup']:.1f}x, max rel diff {b['max_rel_diff_rho']:.1e}")
     print("classic Sod, L1(rho) against time loop:")
     for r in result["speed_vs_error"]:
         print(f"  {r['solver']:14s} {r['backend']:5s} {r['resolution']:6d}  L1 {r['l1_rho']:.3e}  {r['wall_s'] * 1e3:10.3f} ms")

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from studies import mesh, norms, particles, study as S
+from studies import mesh, norms, particles, scenes, study as S
 from studies.solution import FIELDS, make_solution, volumes, write_netcdf
 
 SHORT_S = 1.0  # cases whose time loop is shorter than this are timed as a median of repeats
@@ -43,15 +43,56 @@ def run_case(study, case, backend="auto"):
                 break
         sol.attrs["wall_s"] = statistics.median(walls)
         sol.attrs["wall_repeats"] = len(walls)
-        errs = norms.errors(sol, problem, study.window)
-        metrics = {f"{n}_{q}": errs[n][q] for n in study.norms for q in FIELDS}
-        if solver != "sph":
-            metrics.update(_mesh_drifts(sol, problem))
-        sol.attrs.update(metrics, status="ok", message="")
+        _with_metrics(study, sol, solver)
     except (SimulationError, FloatingPointError) as err:
-        sol = make_solution(np.zeros(0), {q: np.zeros(0) for q in FIELDS}, t=math.nan, solver=solver,
-                            method=method, wall_s=math.nan, steps=0, status="failed", message=str(err))
+        sol = _failed(solver, method, err)
     return sol
+
+
+def _with_metrics(study, sol, solver):
+    errs = norms.errors(sol, study.problem, study.window)
+    metrics = {f"{n}_{q}": errs[n][q] for n in study.norms for q in FIELDS}
+    if solver != "sph":
+        metrics.update(_mesh_drifts(sol, study.problem))
+    sol.attrs.update(metrics, status="ok", message="")
+    return sol
+
+
+def _failed(solver, method, err):
+    return make_solution(np.zeros(0), {q: np.zeros(0) for q in FIELDS}, t=math.nan, solver=solver,
+                         method=method, wall_s=math.nan, steps=0, status="failed", message=str(err))
+
+
+def run_batched(study, todo, store, progress):
+    """The SPH cases of `todo` that can share a CUDA batch (sph.batch), run together and
+    stored one by one; returns the keys it did. A batched case's wall_s is the batch's
+    time loop over its size (one run, no repeats): attrs batch_size and batch_wall_s say so."""
+    from sph import batch
+    from sph.engine import SimulationError
+    keys, built = [], []
+    for key, case in todo.items():
+        solver, method = S.method_of(study, case, "cuda")
+        if solver == "sph":
+            keys.append(key)
+            built.append((case, method, scenes.build(study.problem, {k: v for k, v in method.items()
+                                                                     if k != "backend"})))
+    groups, _ = batch.groups([b[2] for b in built])
+    done = []
+    for group in (g for g in groups if len(g) > 1):
+        progress.running(f"a batch of {len(group)} SPH cases on the GPU")
+        results = batch.run_batch([built[k][2] for k in group])
+        for k, result in zip(group, results):
+            case, method, scene = built[k]
+            if isinstance(result, SimulationError):
+                sol = _failed("sph", method, result)
+            else:
+                sol = _with_metrics(study, particles.to_solution(result, study.problem, method, scene), "sph")
+                sol.attrs.update(batch_size=result["batch_size"], batch_wall_s=result["batch_wall_s"],
+                                 wall_repeats=1)
+            write_netcdf(sol, store / f"{keys[k]}.nc")
+            progress.step(f"{S.label(case)}: {sol.attrs['status']} (batched)")
+            done.append(keys[k])
+    return done
 
 
 def _mesh_drifts(sol, problem):
@@ -90,8 +131,14 @@ class Progress:
         print(f"[{bar}] {self.done}/{self.total} {state}  {text}", file=self.stream, flush=True)
 
 
-def run(study, out, backend="auto", executor="local", scheduler=None, workers=None):
-    """Run every case not yet in the store; return (dataset, path)."""
+def _resolved(backend):
+    from sph.engine import cuda_available
+    return ("cuda" if cuda_available() else "cpu") if backend == "auto" else backend
+
+
+def run(study, out, backend="auto", executor="local", scheduler=None, workers=None, batched=True):
+    """Run every case not yet in the store; return (dataset, path). On the GPU, SPH cases
+    that can share a batch run in one (unless batched is False)."""
     out = Path(out)
     store = out / "cases"
     store.mkdir(parents=True, exist_ok=True)
@@ -110,6 +157,9 @@ def run(study, out, backend="auto", executor="local", scheduler=None, workers=No
         from studies import dask_executor
         dask_executor.run(study, todo, store, backend, progress, scheduler=scheduler, workers=workers)
     else:
+        if batched and _resolved(backend) == "cuda":
+            for key in run_batched(study, todo, store, progress):
+                del todo[key]
         for key, case in todo.items():
             progress.running(S.label(case))
             sol = run_case(study, case, backend)

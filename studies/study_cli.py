@@ -13,6 +13,8 @@ def add_parsers(sub):
     st.add_argument("--workers", type=int, help="LocalCluster workers (default: one per GPU, else 2)")
     st.add_argument("--out", default="study-out", help="folder for the dataset, the case store, the plots")
     st.add_argument("--no-plots", action="store_true")
+    st.add_argument("--no-batch", action="store_true",
+                    help="on the GPU, run SPH cases one by one instead of in shared batches")
     st.set_defaults(func=_study)
     mx = sub.add_parser("matrix", help="run a stability matrix: hard problems x methods")
     mx.add_argument("file", help="matrix TOML (e.g. studies/hard_cases.toml)")
@@ -37,7 +39,7 @@ def _study(args):
         raise InputError(f"workers = {args.workers}: must be >= 1")
     s = study.load(args.file)
     ds, path = runner.run(s, args.out, backend=args.backend, executor=args.executor,
-                          scheduler=args.scheduler, workers=args.workers)
+                          scheduler=args.scheduler, workers=args.workers, batched=not args.no_batch)
     print(runner.summary(ds))
     print(f"wrote {path}")
     if not args.no_plots:
