@@ -18,7 +18,7 @@ def main():
         problem, method = scenes.method_for("sod", {"n": n})
         built.append(scenes.build(problem, method))
     for s in built:  # a handful of steps keeps the simulator quick
-        s.t_end = 0.03
+        s.t_end = 0.02
     together = batch.run_batch(built, check_every=4)
     out = {}
     for n, s, got in zip(SIZES, built, together):

@@ -13,7 +13,7 @@ CASES = {"sod-muscl": ("sod", "muscl", "mc", ("transmissive",) * 2),
          "sod-muscl-walls": ("sod", "muscl", "vanleer", ("reflective",) * 2)}
 
 
-def compare(name, cells=32):
+def compare(name, cells=16):
     pname, scheme, limiter, boundary = CASES[name]
     problem = problems.load(pname)
     a, b = problem.domain

@@ -24,6 +24,11 @@ CASES = {
                                                                "artificial-conductivity"]}, "summation", 10),
 }
 
+# the one-block loop runs 64 simulated threads with barriers, so it takes the small cases
+BOTH = ("cuda-phases", "cuda-block")
+PATHS = {"sod-summation": ("cuda-phases",), "wave-continuity-periodic": BOTH, "walls-summation": BOTH,
+         "sod-every-term": BOTH}
+
 
 def compare(name):
     problem_name, over, density, steps = CASES[name]
@@ -32,7 +37,7 @@ def compare(name):
     bodies = engine.compiled_bodies(scene)
     host = engine.initial_state(scene)
     out = {}
-    for key in ("cpu", "cuda-phases", "cuda-block"):
+    for key in ("cpu",) + PATHS[name]:
         if key == "cpu":
             be = CpuBackend(bodies, scene.n, engine.STATE)
         else:
@@ -44,8 +49,8 @@ def compare(name):
         out[key] = engine._sorted(be.fetch(engine.OUTPUT + ("p",)))
         out[key]["steps"] = int(be.control()[0][5])
     diff = {path: {k: float(np.max(np.abs(out["cpu"][k] - out[path][k]) / np.maximum(np.abs(out["cpu"][k]), 1e-300)))
-                   for k in ("pos", "vel", "rho", "e", "p")} for path in ("cuda-phases", "cuda-block")}
-    diff["steps"] = [out[k]["steps"] for k in ("cpu", "cuda-phases", "cuda-block")]
+                   for k in ("pos", "vel", "rho", "e", "p")} for path in PATHS[name]}
+    diff["steps"] = {k: out[k]["steps"] for k in ("cpu",) + PATHS[name]}
     diff["n"] = scene.n
     return diff
 

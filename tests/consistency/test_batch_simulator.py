@@ -2,27 +2,20 @@
 kernel give the same numbers (1e-12) and step counts as each run alone, and the CUDA
 time loop (engine.run) agrees with the CPU's; under numba's simulator, in a separate
 process."""
-import json
-import os
-from pathlib import Path
-import subprocess
-import sys
 
 import pytest
+import simulated
 
 from sph import batch, engine
 from studies import scenes
 
-ROOT = Path(__file__).resolve().parents[2]
+
+SIM_SCRIPT = "batch_sim_compare.py"  # started by conftest when collection ends
 
 
 @pytest.fixture(scope="module")
 def result():
-    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
-    run = subprocess.run([sys.executable, str(ROOT / "tests/consistency/batch_sim_compare.py")],
-                         env=env, capture_output=True, text=True, timeout=900, cwd=ROOT)
-    assert run.returncode == 0, run.stderr[-3000:]
-    return json.loads(run.stdout.strip().splitlines()[-1])
+    return simulated.result(SIM_SCRIPT)
 
 
 def test_batched_cases_match_lone_runs(result):

@@ -1,26 +1,19 @@
 """The finite-volume solver's CUDA kernels reproduce the CPU solver (same bodies):
 under numba's simulator, in a separate process, to 1e-12 with the same step count; and
 every kernel compiles to PTX for sm_90."""
-import json
-import os
-from pathlib import Path
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+import simulated
 from numba import config, cuda, typeof
 
-ROOT = Path(__file__).resolve().parents[2]
+
+SIM_SCRIPT = "fv_sim_compare.py"  # started by conftest when collection ends
 
 
 @pytest.fixture(scope="module")
 def differences():
-    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
-    run = subprocess.run([sys.executable, str(ROOT / "tests/consistency/fv_sim_compare.py")],
-                         env=env, capture_output=True, text=True, timeout=900, cwd=ROOT)
-    assert run.returncode == 0, run.stderr[-3000:]
-    return json.loads(run.stdout.strip().splitlines()[-1])
+    return simulated.result(SIM_SCRIPT)
 
 
 @pytest.mark.parametrize("case", ["sod-muscl", "toro-3-godunov", "sod-muscl-walls"])

@@ -1,0 +1,37 @@
+"""The CUDA-simulator comparisons run as separate processes (the simulator must be on
+before numba is imported; the PTX tests need it off). They are single-threaded and
+slow, so conftest starts every selected one as soon as collection ends, and they run
+beside the rest of the suite; a test's fixture then waits for its script's JSON."""
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+import tempfile
+
+ROOT = Path(__file__).resolve().parents[2]
+_RUNS = {}
+_RESULTS = {}
+
+
+def launch(script):
+    if script not in _RUNS:
+        env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
+        out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")
+        proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / script)], env=env,
+                                stdout=out, stderr=err, text=True, cwd=ROOT)
+        _RUNS[script] = (proc, out, err)
+    return _RUNS[script]
+
+
+def result(script, timeout=1200):
+    """The JSON the script printed last; fails with its stderr if it failed."""
+    if script not in _RESULTS:
+        proc, out, err = launch(script)
+        proc.wait(timeout=timeout)
+        out.seek(0)
+        err.seek(0)
+        if proc.returncode != 0:
+            raise AssertionError(f"{script} failed:\n{err.read()[-3000:]}")
+        _RESULTS[script] = json.loads(out.read().strip().splitlines()[-1])
+    return _RESULTS[script]
