@@ -192,16 +192,21 @@ def make_solver(scheme, flux="hllc", limiter="mc"):
 _SOLVERS = {}
 
 
+def check_inputs(w0, cfl, boundary):
+    """Validate a solve's cells and CFL number; the boundary codes (lo, hi)."""
+    if w0.ndim != 2 or w0.shape[0] != 3 or w0.shape[1] < 2:
+        raise ValueError(f"cells = {w0.shape[-1]}: need at least 2 cells of (rho, v, p)")
+    if not 0.0 < cfl <= 1.0:
+        raise ValueError(f"cfl = {cfl}: must be in (0, 1]")
+    return tuple(BOUNDARIES[b] for b in boundary)
+
+
 def solve(w0, dx, t_end, gamma, scheme="muscl", flux="hllc", limiter="mc", cfl=0.9,
           boundary=("transmissive", "transmissive")):
     """Run the finite-volume solver on primitive cell values w0 = (rho, v, p), shape (3, n).
 
     Returns dict(w, steps, t, wall_s, compile_s): wall_s times the time loop alone."""
-    if w0.ndim != 2 or w0.shape[0] != 3 or w0.shape[1] < 2:
-        raise ValueError(f"cells = {w0.shape[-1]}: need at least 2 cells of (rho, v, p)")
-    if not 0.0 < cfl <= 1.0:
-        raise ValueError(f"cfl = {cfl}: must be in (0, 1]")
-    lo, hi = (BOUNDARIES[b] for b in boundary)
+    lo, hi = check_inputs(w0, cfl, boundary)
     key = (scheme, flux, limiter)
     compile_s = 0.0
     if key not in _SOLVERS:

@@ -7,7 +7,7 @@ import time
 import numpy as np
 from numba import config, cuda
 
-from reference.finite_volume import BOUNDARIES, NG, _fill_ghosts, make_bodies, step_size
+from reference.finite_volume import NG, _fill_ghosts, check_inputs, make_bodies, step_size
 
 THREADS = 128
 T, DT, T_END, SMAX, STEPS, DONE, BAD = range(7)  # ctl slots (BAD: -1 or the first bad cell)
@@ -98,11 +98,7 @@ _KERNELS = {}
 def solve(w0, dx, t_end, gamma, scheme="muscl", flux="hllc", limiter="mc", cfl=0.9,
           boundary=("transmissive", "transmissive"), check_every=64):
     """As `finite_volume.solve`, on the GPU. Returns dict(w, steps, t, wall_s, compile_s)."""
-    if w0.ndim != 2 or w0.shape[0] != 3 or w0.shape[1] < 2:
-        raise ValueError(f"cells = {w0.shape[-1]}: need at least 2 cells of (rho, v, p)")
-    if not 0.0 < cfl <= 1.0:
-        raise ValueError(f"cfl = {cfl}: must be in (0, 1]")
-    lo, hi = (BOUNDARIES[b] for b in boundary)
+    lo, hi = check_inputs(w0, cfl, boundary)
     key = (scheme, flux, limiter)
     compile_s = 0.0
     if key not in _KERNELS:
