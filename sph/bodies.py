@@ -132,8 +132,9 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
 
     @numba.njit(inline="always")
     def gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i):
-        """sum_j m_j W(r_ij, h) and sum_j m_j dW/dh at particle i's own length h (the
-        adaptive-h gather; images across walls included)."""
+        """sum_j m_j W(r_ij, l) over the neighbours (wall images included), with l the
+        pair length (h_i + h_j) / 2 for fixed h, and particle i's own trial length hi for
+        adaptive h, where sum_j m_j dW/dh comes too (0 otherwise)."""
         rs = 0.0
         drs = 0.0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
@@ -148,11 +149,13 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 for j in range(start, start + cell_count[cell]):
                     r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    if d2 < (SUPPORT * hi) ** 2:
+                    length = hi if adaptive else 0.5 * (hi + h[j])
+                    if d2 < (SUPPORT * length) ** 2:
                         r = math.sqrt(d2)
-                        wij = w(r, hi)
+                        wij = w(r, length)
                         rs += m[j] * wij
-                        drs -= m[j] * (dim * wij + r * dwdr(r, hi)) / hi
+                        if adaptive:
+                            drs -= m[j] * (dim * wij + r * dwdr(r, length)) / length
         return rs, drs
 
     @numba.njit
@@ -185,22 +188,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             omega[i] = 1.0 + hi / (dim * rs) * drs
             acc = rs
         else:
-            acc = 0.0
-            for img in range(images(i, pos, h, grid_f) if walls else 1):
-                mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
-                if mirror < 0:
-                    continue
-                for o in range(noff):
-                    cell = neighbour_cell(i, o, pos, grid_f, grid_i)
-                    if cell < 0:
-                        continue
-                    start = cell_start[cell]
-                    for j in range(start, start + cell_count[cell]):
-                        r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
-                        d2 = r0 * r0 + r1 * r1 + r2 * r2
-                        hij = 0.5 * (hi + h[j])
-                        if d2 < (SUPPORT * hij) ** 2:
-                            acc += m[j] * w(math.sqrt(d2), hij)
+            acc, _ = gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i)
         rho[i] = acc
         p[i] = physics.pressure(acc, e[i], g)
         c[i] = physics.sound_speed(acc, p[i], g)
