@@ -66,7 +66,7 @@ def run_batch(scenes, check_every=64):
     cuda.synchronize()
     wall = time.perf_counter() - start
     host = {k: dev[k].copy_to_host() for k in engine.OUTPUT + ("ctl", "fail")}
-    name = CudaBackend(bodies, scenes[0].n).device
+    name = be.device
     out = []
     for b, s in enumerate(scenes):
         lo, hi = offsets[b], offsets[b + 1]

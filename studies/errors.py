@@ -1,5 +1,20 @@
 """The one error type for bad input: its message names the field and the value."""
+from pathlib import Path
+import tomllib
 
 
 class InputError(ValueError):
     pass
+
+
+def read_toml(path, what):
+    """(data, text) of a TOML input file; a missing or malformed one is an InputError
+    naming `what` (study, matrix, ...) and the path."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{what} = {str(path)!r}: no such file")
+    text = path.read_text()
+    try:
+        return tomllib.loads(text), text
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"{what} file {path}: {err}") from None

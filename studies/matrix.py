@@ -10,13 +10,12 @@ import hashlib
 import json
 import math
 from pathlib import Path
-import tomllib
 
 import numpy as np
 import xarray as xr
 
 from studies import mesh, norms, particles, problems, scenes, study as S
-from studies.errors import InputError
+from studies.errors import InputError, read_toml
 from studies.solution import FIELDS, make_solution, volumes, write_netcdf
 
 STATUSES = ("ok", "large-error", "failed", "skipped")
@@ -75,14 +74,8 @@ def parse(data, name="<matrix>"):
 
 
 def load(path):
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"matrix = {str(path)!r}: no such file")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(f"matrix file {path}: {err}") from None
-    return parse(data, name=path.stem)
+    data, _ = read_toml(path, "matrix")
+    return parse(data, name=Path(path).stem)
 
 
 def _key(problem, method_name, method, n, code, backend):
@@ -91,8 +84,7 @@ def _key(problem, method_name, method, n, code, backend):
 
 
 def extra_metrics(sol, problem):
-    """The problem-specific checks: the pressure of a stationary contact, Noh's plateau,
-    the pressure blip at a contact where there is one."""
+    """The problem-specific checks: the pressure of a stationary contact, Noh's plateau."""
     out = {}
     if problem.name == "stationary-contact":
         out["p_uniformity"] = norms.pressure_uniformity(sol, problem.left[2])
@@ -109,8 +101,8 @@ def run_case(matrix, pname, mname, backend):
     n = matrix["resolution"][pname]
     try:
         if solver == "sph":
-            problem_, method = scenes.method_for(pname, dict(over, n=n))
-            sol, _ = particles.run_sph(problem_, method, backend=backend)
+            _, method = scenes.method_for(pname, dict(over, n=n))
+            sol, _ = particles.run_sph(problem, method, backend=backend)
         else:
             sol = mesh.run_reference(problem, solver, n)
         finite = all(np.all(np.isfinite(sol[q].values)) for q in FIELDS)

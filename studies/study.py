@@ -10,11 +10,10 @@ import hashlib
 import itertools
 import json
 from pathlib import Path
-import tomllib
 
 from reference import finite_volume
 from studies import problems, scenes
-from studies.errors import InputError
+from studies.errors import InputError, read_toml
 
 SOLVERS = ("sph", "exact", "godunov", "muscl", "pde")
 MESH_KEYS = {"flux": ("godunov", "muscl"), "limiter": ("muscl",), "cfl": ("godunov", "muscl", "pde")}
@@ -107,15 +106,8 @@ def parse(data, name="<study>", source=""):
 
 
 def load(path):
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"study = {str(path)!r}: no such file")
-    text = path.read_text()
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(f"study file {path}: {err}") from None
-    return parse(data, name=path.stem, source=text)
+    data, text = read_toml(path, "study")
+    return parse(data, name=Path(path).stem, source=text)
 
 
 def applies(axis, solver):
