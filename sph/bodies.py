@@ -52,6 +52,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
     switch = "viscosity-switch" in terms
     divergence = continuity or switch
     adaptive = "adaptive-h" in terms
+    pressure_energy = "pressure-energy" in terms
     visc = physics.monaghan_viscosity if "monaghan-viscosity" in terms else physics.no_viscosity
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
@@ -59,6 +60,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
     open_ends = mode == 3
     noff = 3**dim
     g = gamma
+    gm2 = (gamma - 1.0) ** 2
 
     @numba.njit(inline="always")
     def coord(x, k, grid_f, grid_i):
@@ -131,12 +133,14 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         return -1
 
     @numba.njit(inline="always")
-    def gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i):
+    def gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i):
         """sum_j m_j W(r_ij, l) over the neighbours (wall images included), with l the
         pair length (h_i + h_j) / 2 for fixed h, and particle i's own trial length hi for
-        adaptive h, where sum_j m_j dW/dh comes too (0 otherwise)."""
+        adaptive h, where sum_j m_j dW/dh comes too (0 otherwise); with pressure-energy,
+        sum_j m_j e_j W too (0 otherwise)."""
         rs = 0.0
         drs = 0.0
+        ys = 0.0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
@@ -154,9 +158,11 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                         r = math.sqrt(d2)
                         wij = w(r, length)
                         rs += m[j] * wij
+                        if pressure_energy:
+                            ys += m[j] * e[j] * wij
                         if adaptive:
                             drs -= m[j] * (dim * wij + r * dwdr(r, length)) / length
-        return rs, drs
+        return rs, drs, ys
 
     @numba.njit
     def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega):
@@ -175,7 +181,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
             rs, drs = 0.0, 0.0
             for _ in range(H_ITERATIONS):
-                rs, drs = gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i)
+                rs, drs, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
                 target = m[i] * (eta / hi) ** dim
                 step = (rs - target) / (drs + dim * target / hi)
                 new = min(max(hi - step, 0.5 * hi), 2.0 * hi, cap)
@@ -183,14 +189,14 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 hi = new
                 if done:
                     break
-            rs, drs = gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i)
+            rs, drs, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
             h[i] = hi
             omega[i] = 1.0 + hi / (dim * rs) * drs
             acc = rs
         else:
-            acc, _ = gather_density(i, hi, pos, m, h, cell_start, cell_count, grid_f, grid_i)
+            acc, _, ys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
         rho[i] = acc
-        p[i] = physics.pressure(acc, e[i], g)
+        p[i] = (g - 1.0) * ys if pressure_energy else physics.pressure(acc, e[i], g)
         c[i] = physics.sound_speed(acc, p[i], g)
 
     @numba.njit
@@ -202,12 +208,16 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         viscosity switch's rate (Morris & Monaghan 1997); the particle's step limit. With
         adaptive h, the pressure terms take each particle's own kernel and grad-h factor
         (Springel & Hernquist 2002; Price 2012) and the energy equation its
-        P_i / (omega_i rho_i^2) form; dissipation uses the mean of the two gradients."""
+        P_i / (omega_i rho_i^2) form; dissipation uses the mean of the two gradients.
+        With pressure-energy (Hopkins 2013, fixed h; Saitoh & Makino 2013) the pressure
+        terms are (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) and, in the energy equation,
+        (gamma - 1)^2 e_i e_j / P_i, with P the smoothed pressure of the density pass."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
         pri = pi / (rhoi * rhoi)
         gri = pri / omega[i] if adaptive else pri
+        inv_pi = 1.0 / pi
         a0 = 0.0
         a1 = 0.0
         a2 = 0.0
@@ -255,6 +265,10 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                         grj = p[j] / (rho[j] * rho[j] * omega[j])
                         coef = m[j] * (gri * fi + grj * fj + pij * f)
                         dei += m[j] * (gri * fi + 0.5 * pij * f) * vr
+                    elif pressure_energy:
+                        pe = gm2 * ei * e[j]
+                        coef = m[j] * (pe * (inv_pi + 1.0 / p[j]) + pij) * f
+                        dei += m[j] * (pe * inv_pi + 0.5 * pij) * f * vr
                     else:
                         coef = m[j] * (pri + p[j] / (rho[j] * rho[j]) + pij) * f
                         dei += 0.5 * coef * vr

@@ -13,7 +13,8 @@ from sph import bodies as B
 from sph.kernels import KERNELS, SUPPORT
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
-         "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h")
+         "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
+         "pressure-energy")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(B.BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -121,6 +122,9 @@ class Scene:
             bad("terms", list(self.terms), "density-diffusion acts on continuity-density only")
         if "adaptive-h" in self.terms and "summation-density" not in self.terms:
             bad("terms", list(self.terms), "adaptive-h is solved with summation-density")
+        if "pressure-energy" in self.terms and ("summation-density" not in self.terms
+                                                 or "adaptive-h" in self.terms):
+            bad("terms", list(self.terms), "pressure-energy is built on summation-density with fixed h")
         if "viscosity-switch" in self.terms:
             if "monaghan-viscosity" not in self.terms:
                 bad("terms", list(self.terms), "viscosity-switch needs monaghan-viscosity")
@@ -191,20 +195,31 @@ def initial_state(scene):
 _BODIES = {}
 
 
+# the scene parameters each optional term reads; a parameter no listed term reads takes
+# its default in the compiled bodies, so scenes that differ only there share them
+TERM_PARAMS = {"monaghan-viscosity": ("alpha", "beta", "eps"), "artificial-conductivity": ("alpha_u",),
+               "density-diffusion": ("delta",), "viscosity-switch": ("alpha_min", "switch_sigma"),
+               "adaptive-h": ("eta",)}
+
+
+def _body_params(scene):
+    used = {name for term in scene.terms for name in TERM_PARAMS.get(term, ())}
+    names = [name for names in TERM_PARAMS.values() for name in names]
+    return {name: getattr(scene if name in used else Scene, name) for name in names}
+
+
 def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them."""
-    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma,
-           scene.alpha, scene.beta, scene.eps, scene.cfl, scene.cfl_force, scene.alpha_u, scene.delta,
-           scene.alpha_min, scene.switch_sigma, scene.eta, scene.precision)
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma, scene.cfl,
+            scene.cfl_force, scene.precision) + tuple(_body_params(scene).items())
 
 
 def compiled_bodies(scene):
     key = compile_key(scene)
     if key not in _BODIES:
         _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
-                                     scene.gamma, scene.alpha, scene.beta, scene.eps, scene.cfl,
-                                     scene.cfl_force, scene.alpha_u, scene.delta, scene.alpha_min,
-                                     scene.switch_sigma, scene.eta)
+                                     scene.gamma, cfl=scene.cfl, cfl_force=scene.cfl_force,
+                                     **_body_params(scene))
     return _BODIES[key]
 
 
@@ -230,7 +245,7 @@ def make_backend(name, scene):
     return CpuBackend(compiled_bodies(scene), scene.n, STATE)
 
 
-OUTPUT = ("pid", "pos", "vel", "rho", "e", "m", "h", "kind")
+OUTPUT = ("pid", "pos", "vel", "rho", "e", "p", "m", "h", "kind")
 
 
 def run(scene, backend="auto", check_every=64, snapshots=0):

@@ -29,7 +29,10 @@ def to_solution(result, problem, method, scene):
     st = result["state"]
     fluid = st["kind"] == 0
     rho, e = st["rho"][fluid], st["e"][fluid]
-    fields = {"rho": rho, "v": st["vel"][0][fluid], "p": (problem.gamma - 1.0) * rho * e, "e": e,
+    # pressure-energy's pressure is the smoothed one of the last density pass (its
+    # energies are the step's predicted ones, O(dt^2) from the final ones)
+    p = st["p"][fluid] if "pressure-energy" in scene.terms else (problem.gamma - 1.0) * rho * e
+    fields = {"rho": rho, "v": st["vel"][0][fluid], "p": p, "e": e,
               "m": st["m"][fluid], "h": st["h"][fluid]}
     return make_solution(st["pos"][0][fluid], fields, t=result["t"], solver="sph", method=method,
                          wall_s=result["wall_s"], steps=result["steps"], problem=problem.name,

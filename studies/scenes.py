@@ -4,7 +4,10 @@ the engine's particle arrays.
 Riemann problems get equal-mass particles on a regular lattice per side: the particle
 mass is the total mass over `n`, spacing m / rho per side, left particles at
 x0 - k dx_L and right ones at x0 + k dx_R (k = 1, 2, ...), exactly the seed article's
-layout. The density wave gets equal masses placed by inverting its cumulative mass.
+layout (`lattice = "seed"`), or with `lattice = "centred"` at x0 -+ (k - 1/2) dx, each
+particle at the centre of its own volume m / rho so that the volumes tile the tube: at a
+contact the seed layout leaves a gap of (dx_L + dx_R) / 2 that no particle covers, and
+kernel sums across the jump come out short by up to a quarter (stationary contact). The density wave gets equal masses placed by inverting its cumulative mass.
 The smoothing length is uniform: the scene's `h`, or `eta` times the coarsest initial
 spacing (the default 4/3 is the seed's h / dx on its coarse side). A per-particle h that
 follows the local spacing is not offered: with equal masses h then jumps by the density
@@ -31,8 +34,10 @@ CATALOG = Path(__file__).parent / "scenes"
 DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary": None,
             "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
             "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25, "alpha_u": 1.0,
-            "delta": 0.1, "alpha_min": 0.1, "switch_sigma": 0.1, "domain": "full", "precision": "float64"}
+            "delta": 0.1, "alpha_min": 0.1, "switch_sigma": 0.1, "domain": "full", "precision": "float64",
+            "lattice": "seed"}
 DOMAINS = ("full", "auto")
+LATTICES = ("seed", "centred")
 # domain = "auto": the particles kept are those that can influence the analysis window by
 # t_end: the window widened by the fastest characteristic speed times t_end, times this
 # factor, plus this many kernel supports. Measured on sod-seed and liu-liu: window L1
@@ -99,7 +104,7 @@ def parse_set(pairs):
             raise InputError(f"{key}: unknown scene key (known: {', '.join(DEFAULTS)})")
         if key == "terms":
             out[key] = [t for t in text.split(",") if t]
-        elif key in ("kernel", "boundary", "domain", "precision"):
+        elif key in ("kernel", "boundary", "domain", "precision", "lattice"):
             out[key] = text
         else:
             try:
@@ -123,6 +128,8 @@ def _check(method):
         raise InputError(f"precision = {method['precision']!r}: must be one of {', '.join(PRECISIONS)}")
     if method["domain"] not in DOMAINS:
         raise InputError(f"domain = {method['domain']!r}: must be one of {', '.join(DOMAINS)}")
+    if method["lattice"] not in LATTICES:
+        raise InputError(f"lattice = {method['lattice']!r}: must be one of {', '.join(LATTICES)}")
     if method["domain"] == "auto" and method["boundary"] in ("periodic", "walls"):
         raise InputError(f"domain = 'auto': needs free or buffer ends, not boundary = {method['boundary']!r}")
     if not isinstance(method["terms"], list):
@@ -170,7 +177,8 @@ def _lattice(problem, method):
     extra_r = math.ceil((2 * SUPPORT * h + drift_r) / dxr) if buffer else 0
     kl = np.arange(nl + extra_l, 0, -1)
     kr = np.arange(1, nr + extra_r + 1)
-    x = np.concatenate([x0 - kl * dxl, x0 + kr * dxr])
+    off = 0.5 if method["lattice"] == "centred" else 0.0
+    x = np.concatenate([x0 - (kl - off) * dxl, x0 + (kr - off) * dxr])
     spacing = np.concatenate([np.full(kl.size, dxl), np.full(kr.size, dxr)])
     frozen = np.concatenate([kl > nl, kr > nr])
     return x, spacing, frozen, mass, full

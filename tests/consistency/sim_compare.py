@@ -47,7 +47,7 @@ def compare(name):
         be.load(host)
         be.init()
         be.run_steps(steps)
-        out[key] = engine._sorted(be.fetch(engine.OUTPUT + ("p",)))
+        out[key] = engine._sorted(be.fetch(engine.OUTPUT))
         out[key]["steps"] = int(be.control()[0][5])
     def rel(a, b):  # in float64, where 1e-300 does not underflow
         a, b = a.astype(np.float64), b.astype(np.float64)

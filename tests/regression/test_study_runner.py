@@ -87,11 +87,8 @@ def test_sigkill_mid_study_then_rerun_equals_an_uninterrupted_run(tmp_path):
     assert 3 <= stored < 9, stored  # killed part-way
     assert not (killed / "kill.nc").exists()
     subprocess.run(cmd + ["--out", str(killed)], env=env, cwd=ROOT, check=True, capture_output=True)
-    whole = tmp_path / "whole"
-    subprocess.run(cmd + ["--out", str(whole)], env=env, cwd=ROOT, check=True, capture_output=True)
-    a = xr.open_dataset(killed / "kill.nc", engine="h5netcdf").load()
-    b = xr.open_dataset(whole / "kill.nc", engine="h5netcdf").load()
-    same_results(a, b)
+    whole, _ = runner.run(study.load(spec), tmp_path / "whole", backend="cpu")  # in-process: compiled already
+    same_results(xr.open_dataset(killed / "kill.nc", engine="h5netcdf").load(), whole)
     assert not list(killed.rglob("*.tmp"))
 
 

@@ -12,9 +12,9 @@ DW = {0.5: -0.625, 1.0: -0.5}  # dW/dr for the cubic spline in 1D, h = 1
 BASE = ("momentum", "energy", "monaghan-viscosity")
 
 
-def _scene(terms, v=(0.0, 0.0, 0.0), rho=(1.0, 1.0, 1.0), **kw):
+def _scene(terms, v=(0.0, 0.0, 0.0), rho=(1.0, 1.0, 1.0), e=(1.0, 1.0, 1.0), **kw):
     scene = engine.Scene(pos=np.array([[0.0, 0.5, 1.0]]), vel=np.array([v], float), rho=np.array(rho, float),
-                         e=np.ones(3), m=np.full(3, 0.5), h=np.ones(3), gamma=5.0 / 3.0, t_end=1.0,
+                         e=np.array(e, float), m=np.full(3, 0.5), h=np.ones(3), gamma=5.0 / 3.0, t_end=1.0,
                          domain=(0.0, 1.0), terms=terms, **kw)
     scene.validate()
     return scene
@@ -28,7 +28,7 @@ def _rates(terms, alpha0=None, **kw):
         host["alpha"][:] = alpha0
     be.load(host)
     be.init()
-    return engine._sorted(be.fetch(("pid", "rho", "p", "c", "drho", "dalpha", "alpha")))
+    return engine._sorted(be.fetch(("pid", "rho", "p", "c", "drho", "dalpha", "alpha", "acc", "de")))
 
 
 def test_density_diffusion_middle_particle():
@@ -62,10 +62,40 @@ def test_viscosity_switch_rate():
     assert out["dalpha"][1] == pytest.approx(-(0.5 - 0.2) * 0.1 * out["c"][1], rel=1e-12)
 
 
+def test_pressure_energy_smoothed_pressure_and_rates():
+    # e = 1, 2, 3 and v = 1, 0, -1, no viscosity: P_i = (gamma - 1) sum_j m_j e_j W_ij
+    # (self included; W(0) = 2/3, W(0.5) = 23/48, W(1) = 1/6), then
+    # a_i = -sum_j m_j (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) F_ij x_ij and
+    # de_i = sum_j m_j (gamma - 1)^2 e_i e_j / P_i F_ij v_ij x_ij, F = dW/dr / r
+    e, v, x = np.array([1.0, 2.0, 3.0]), np.array([1.0, 0.0, -1.0]), np.array([0.0, 0.5, 1.0])
+    out = _rates(("summation-density", "momentum", "energy", "pressure-energy"), v=tuple(v), e=tuple(e))
+    g1 = 2.0 / 3.0
+    w = {0.0: 2.0 / 3.0, 0.5: 23.0 / 48.0, 1.0: 1.0 / 6.0}
+    p = [g1 * sum(0.5 * e[j] * w[abs(x[i] - x[j])] for j in range(3)) for i in range(3)]
+    np.testing.assert_allclose(out["p"], p, rtol=1e-12)
+    assert out["p"][1] == pytest.approx(g1 * 0.5 * (23.0 / 48.0 * 4.0 + 2.0 * 2.0 / 3.0), rel=1e-12)
+    for i in range(3):
+        acc = de = 0.0
+        for j in range(3):
+            if j == i:
+                continue
+            d = x[i] - x[j]
+            f = DW[abs(d)] / abs(d)
+            acc -= 0.5 * g1**2 * e[i] * e[j] * (1.0 / p[i] + 1.0 / p[j]) * f * d
+            de += 0.5 * g1**2 * e[i] * e[j] / p[i] * f * (v[i] - v[j]) * d
+        assert out["acc"][0][i] == pytest.approx(acc, rel=1e-12)
+        assert out["de"][i] == pytest.approx(de, rel=1e-12)
+    # pairwise antisymmetric forces: momentum is conserved; the work balances the heating
+    assert abs(np.sum(0.5 * out["acc"][0])) < 1e-14
+    assert np.sum(0.5 * (out["de"] + v * out["acc"][0])) == pytest.approx(0.0, abs=1e-14)
+
+
 @pytest.mark.parametrize("terms,field,value,match", [
     (("summation-density",) + BASE + ("density-diffusion",), None, None, "continuity-density only"),
     (("summation-density", "momentum", "energy", "viscosity-switch"), None, None, "needs monaghan-viscosity"),
     (("summation-density",) + BASE + ("viscosity-switch",), "alpha_min", 3.0, "alpha_min = 3.0"),
+    (("continuity-density",) + BASE + ("pressure-energy",), None, None, "summation-density with fixed h"),
+    (("summation-density",) + BASE + ("adaptive-h", "pressure-energy"), None, None, "with fixed h"),
 ])
 def test_bad_term_combinations_are_named(terms, field, value, match):
     kw = {field: value} if field else {}
