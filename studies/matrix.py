@@ -191,6 +191,12 @@ def table(ds):
         lines.append(f"{str(p):20s} " + " ".join(f"{c:>{width}s}" for c in cells))
     lines.append("relative L1(rho); '!' above the problem's bound; FAILED: stopped with a named error; "
                  "SKIPPED: not run, for the reason given")
+    for metric, label in (("p_uniformity", "max |p/p0 - 1|"), ("noh_plateau_rho", "plateau rho (exact 4)")):
+        for i, p in enumerate(ds.problem.values):
+            row = ds[metric].values[i]
+            if np.isfinite(row).any():
+                cells = " ".join(f"{v:>{width}.2e}" if np.isfinite(v) else f"{'-':>{width}s}" for v in row)
+                lines.append(f"{label:20s} {cells}  ({p})")
     for i, p in enumerate(ds.problem.values):
         for j, m in enumerate(methods):
             if str(ds.status.values[i, j]) in ("failed", "skipped"):
