@@ -92,6 +92,16 @@ def test_artificial_conductivity_removes_most_of_the_pressure_blip(seed_runs):
     assert abs(with_cond.attrs["energy_drift"]) < 1e-4
 
 
+def test_pressure_energy_keeps_the_blip_under_one_percent(seed_runs):
+    problem, runs = seed_runs
+    _, method = scenes.method_for("sod-seed")
+    sol, _ = particles.run_sph(problem, dict(method, terms=method["terms"] + ["pressure-energy"]), backend="cpu")
+    # measured 0.54% of p* and L1(rho) 5.75e-3, on the seed's own particles (standard: 7.6%, 6.54e-3)
+    assert norms.contact_pressure_blip(sol, problem) <= 0.01
+    assert norms.errors(sol, problem)["L1"]["rho"] <= 6.0e-3
+    assert abs(sol.attrs["energy_drift"]) < 1e-4
+
+
 @pytest.mark.slow
 def test_adaptive_conductivity_scene_keeps_the_blip_under_one_percent():
     problem, method = scenes.method_for("sod-seed-adaptive-cond")
