@@ -137,10 +137,11 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         """sum_j m_j W(r_ij, l) over the neighbours (wall images included), with l the
         pair length (h_i + h_j) / 2 for fixed h, and particle i's own trial length hi for
         adaptive h, where sum_j m_j dW/dh comes too (0 otherwise); with pressure-energy,
-        sum_j m_j e_j W too (0 otherwise)."""
+        sum_j m_j e_j W and (adaptive h) sum_j m_j e_j dW/dh too (0 otherwise)."""
         rs = 0.0
         drs = 0.0
         ys = 0.0
+        dys = 0.0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
@@ -161,8 +162,11 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                         if pressure_energy:
                             ys += m[j] * e[j] * wij
                         if adaptive:
-                            drs -= m[j] * (dim * wij + r * dwdr(r, length)) / length
-        return rs, drs, ys
+                            dwdh = -(dim * wij + r * dwdr(r, length)) / length
+                            drs += m[j] * dwdh
+                            if pressure_energy:
+                                dys += m[j] * e[j] * dwdh
+        return rs, drs, ys, dys
 
     @numba.njit
     def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega):
@@ -171,7 +175,10 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         instead, a jump in h unbalances the pressure at the contact). Adaptive h: h_i and
         rho_i solved together, rho_i = sum_j m_j W(r_ij, h_i) = m_i (eta / h_i)^dim, by
         Newton from the last step's h_i (capped so 2 h_i fits a cell), and the grad-h
-        factor omega_i = 1 + h_i / (dim rho_i) sum_j m_j dW/dh."""
+        factor omega_i = 1 + h_i / (dim rho_i) sum_j m_j dW/dh. Pressure-energy: p_i is
+        the smoothed (gamma - 1) sum_j m_j e_j W, and with adaptive h omega_i holds instead
+        the grad-h coefficient A_i = h_i dP_i/dh_i / ((gamma - 1) dim rho_i omega_i), the
+        one the forces need (Hopkins 2013: f_ij = 1 - A_i / e_j)."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
         hi = h[i]
@@ -181,7 +188,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
             rs, drs = 0.0, 0.0
             for _ in range(H_ITERATIONS):
-                rs, drs, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
+                rs, drs, _, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
                 target = m[i] * (eta / hi) ** dim
                 step = (rs - target) / (drs + dim * target / hi)
                 new = min(max(hi - step, 0.5 * hi), 2.0 * hi, cap)
@@ -189,12 +196,13 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 hi = new
                 if done:
                     break
-            rs, drs, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
+            rs, drs, ys, dys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
             h[i] = hi
-            omega[i] = 1.0 + hi / (dim * rs) * drs
+            om = 1.0 + hi / (dim * rs) * drs
+            omega[i] = hi * dys / (dim * rs * om) if pressure_energy else om
             acc = rs
         else:
-            acc, _, ys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
+            acc, _, ys, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
         rho[i] = acc
         p[i] = (g - 1.0) * ys if pressure_energy else physics.pressure(acc, e[i], g)
         c[i] = physics.sound_speed(acc, p[i], g)
@@ -209,9 +217,10 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         adaptive h, the pressure terms take each particle's own kernel and grad-h factor
         (Springel & Hernquist 2002; Price 2012) and the energy equation its
         P_i / (omega_i rho_i^2) form; dissipation uses the mean of the two gradients.
-        With pressure-energy (Hopkins 2013, fixed h; Saitoh & Makino 2013) the pressure
+        With pressure-energy (Hopkins 2013; Saitoh & Makino 2013) the pressure
         terms are (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) and, in the energy equation,
-        (gamma - 1)^2 e_i e_j / P_i, with P the smoothed pressure of the density pass."""
+        (gamma - 1)^2 e_i e_j / P_i, with P the smoothed pressure of the density pass;
+        with adaptive h each side takes its own kernel and its factor f_ij = 1 - A_i / e_j."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
@@ -261,7 +270,12 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                         pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, aij, beta * aij / alpha, eps)
                     else:
                         pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, alpha, beta, eps)
-                    if adaptive:
+                    if adaptive and pressure_energy:
+                        pe = gm2 * ei * e[j]
+                        gi = pe * (1.0 - omega[i] / e[j]) * inv_pi * fi
+                        coef = m[j] * (gi + pe * (1.0 - omega[j] / ei) / p[j] * fj + pij * f)
+                        dei += m[j] * (gi + 0.5 * pij * f) * vr
+                    elif adaptive:
                         grj = p[j] / (rho[j] * rho[j] * omega[j])
                         coef = m[j] * (gri * fi + grj * fj + pij * f)
                         dei += m[j] * (gri * fi + 0.5 * pij * f) * vr

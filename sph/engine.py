@@ -122,9 +122,8 @@ class Scene:
             bad("terms", list(self.terms), "density-diffusion acts on continuity-density only")
         if "adaptive-h" in self.terms and "summation-density" not in self.terms:
             bad("terms", list(self.terms), "adaptive-h is solved with summation-density")
-        if "pressure-energy" in self.terms and ("summation-density" not in self.terms
-                                                 or "adaptive-h" in self.terms):
-            bad("terms", list(self.terms), "pressure-energy is built on summation-density with fixed h")
+        if "pressure-energy" in self.terms and "summation-density" not in self.terms:
+            bad("terms", list(self.terms), "pressure-energy is built on summation-density")
         if "viscosity-switch" in self.terms:
             if "monaghan-viscosity" not in self.terms:
                 bad("terms", list(self.terms), "viscosity-switch needs monaghan-viscosity")

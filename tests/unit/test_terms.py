@@ -94,8 +94,7 @@ def test_pressure_energy_smoothed_pressure_and_rates():
     (("summation-density",) + BASE + ("density-diffusion",), None, None, "continuity-density only"),
     (("summation-density", "momentum", "energy", "viscosity-switch"), None, None, "needs monaghan-viscosity"),
     (("summation-density",) + BASE + ("viscosity-switch",), "alpha_min", 3.0, "alpha_min = 3.0"),
-    (("continuity-density",) + BASE + ("pressure-energy",), None, None, "summation-density with fixed h"),
-    (("summation-density",) + BASE + ("adaptive-h", "pressure-energy"), None, None, "with fixed h"),
+    (("continuity-density",) + BASE + ("pressure-energy",), None, None, "built on summation-density"),
 ])
 def test_bad_term_combinations_are_named(terms, field, value, match):
     kw = {field: value} if field else {}
@@ -149,3 +148,48 @@ def test_adaptive_h_solves_density_and_grad_h_forces():
     scale = np.abs(acc).max()
     np.testing.assert_allclose(got["acc"][0], acc, rtol=1e-10, atol=1e-12 * scale)
     np.testing.assert_allclose(got["de"], 0.0, atol=1e-14)  # at rest: no work done
+
+
+def test_adaptive_pressure_energy_against_all_pairs():
+    """The same jittered lattice, moving, with pressure-energy and adaptive h: P_i, the
+    grad-h coefficient A_i = h_i dP_i/dh_i / ((gamma - 1) d rho_i omega_i) and the rates
+    a_i = -sum_j m_j (g-1)^2 e_i e_j [f_ij / P_i F_ij(h_i) + f_ji / P_j F_ij(h_j)] x_ij and
+    de_i = sum_j m_j (g-1)^2 e_i e_j f_ij / P_i F_ij(h_i) v_ij x_ij, f_ij = 1 - A_i / e_j
+    (Hopkins 2013), over all pairs; and the pair forces conserve momentum and energy."""
+    rng = np.random.default_rng(11)
+    n, dx, eta, g1 = 40, 0.025, 1.2, 0.4
+    x = np.arange(n) * dx + rng.uniform(-0.2, 0.2, n) * dx
+    m = np.full(n, dx)
+    e = rng.uniform(1.0, 2.0, n)
+    v = rng.normal(0.0, 0.3, n)
+    scene = engine.Scene(pos=x[None, :], vel=v[None, :], rho=np.ones(n), e=e, m=m,
+                         h=np.full(n, eta * dx), gamma=1.4, t_end=1.0, domain=(-0.1, 1.1), eta=eta,
+                         terms=("summation-density", "momentum", "energy", "adaptive-h", "pressure-energy"))
+    scene.validate()
+    be = CpuBackend(engine.compiled_bodies(scene), n, engine.STATE)
+    be.load(engine.initial_state(scene))
+    be.init()
+    got = engine._sorted(be.fetch(("pid", "pos", "vel", "e", "rho", "p", "h", "omega", "acc", "de")))
+    xs, vs, es, h, rho = got["pos"][0], got["vel"][0], got["e"], got["h"], got["rho"]
+    d = xs[:, None] - xs[None, :]
+    r = np.abs(d)
+    w = _cubic(r / h[:, None]) / h[:, None]
+    dwdr = _dcubic(r / h[:, None]) / h[:, None] ** 2
+    dwdh = -(w + r * dwdr) / h[:, None]
+    p = g1 * (m[None, :] * es[None, :] * w).sum(axis=1)
+    np.testing.assert_allclose(got["p"], p, rtol=1e-12)
+    omega = 1 + h / rho * (m[None, :] * dwdh).sum(axis=1)
+    a_coef = h * g1 * (m[None, :] * es[None, :] * dwdh).sum(axis=1) / (g1 * rho * omega)
+    np.testing.assert_allclose(got["omega"], a_coef, rtol=1e-10, atol=1e-14)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fi = np.where(r > 0, dwdr / r, 0.0)
+        fj = np.where(r > 0, _dcubic(r / h[None, :]) / h[None, :] ** 2 / r, 0.0)
+    pe = g1**2 * es[:, None] * es[None, :]
+    f_ij = 1 - a_coef[:, None] / es[None, :]
+    f_ji = 1 - a_coef[None, :] / es[:, None]
+    acc = -(m[None, :] * pe * (f_ij / p[:, None] * fi + f_ji / p[None, :] * fj) * d).sum(axis=1)
+    de = (m[None, :] * pe * f_ij / p[:, None] * fi * (vs[:, None] - vs[None, :]) * d).sum(axis=1)
+    np.testing.assert_allclose(got["acc"][0], acc, rtol=1e-10, atol=1e-12 * np.abs(acc).max())
+    np.testing.assert_allclose(got["de"], de, rtol=1e-10, atol=1e-12 * np.abs(de).max())
+    assert abs(np.sum(m * got["acc"][0])) < 1e-12 * np.sum(m * np.abs(acc))
+    assert abs(np.sum(m * (got["de"] + vs * got["acc"][0]))) < 1e-12 * np.sum(m * np.abs(de))
