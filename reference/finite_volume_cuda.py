@@ -5,7 +5,10 @@ import math
 import time
 
 import numpy as np
-from numba import config, cuda
+
+if not hasattr(np, "row_stack"):  # numba-cuda 0.30 registers an overload for it on the first
+    np.row_stack = np.vstack      # kernel compile; numpy 2.5 (the GPU machine's) removed it
+from numba import config, cuda  # noqa: E402
 
 from reference.finite_volume import NG, _fill_ghosts, check_inputs, make_bodies, step_size
 

@@ -8,7 +8,10 @@ the only atomics are counts and minima, which are order-independent."""
 import math
 
 import numpy as np
-from numba import config, cuda
+
+if not hasattr(np, "row_stack"):  # numba-cuda 0.30 registers an overload for it on the first
+    np.row_stack = np.vstack      # kernel compile; numpy 2.5 (the GPU machine's) removed it
+from numba import config, cuda  # noqa: E402
 
 from sph.bodies import DONE, DT_MIN, FROZEN, PERMUTED, STATE
 

@@ -38,15 +38,17 @@ def compare_seed():
         runs, walls = {}, {}
         for path, (backend, one_block) in paths.items():
             runs[path], walls[path] = _runs(scene, backend, one_block)
-        diff = {}
+        diff, scaled = {}, {}
         for path in ("cuda-block", "cuda-phases"):
-            diff[path] = {}
+            diff[path], scaled[path] = {}, {}
             for key in ("pos", "vel", "rho", "e"):
                 a, b = runs["cpu"]["state"][key], runs[path]["state"][key]
                 diff[path][key] = float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)))
+                # v is ~1e-12 in the still gas, where relative differences say nothing
+                scaled[path][key] = float(np.max(np.abs(a - b)) / np.max(np.abs(a)))
         sol, _ = particles.run_sph(problem, m, backend="cuda")
         rows[density] = {
-            "max_rel_diff": diff, "steps": {p: runs[p]["steps"] for p in runs},
+            "max_rel_diff": diff, "max_diff_over_field_max": scaled, "steps": {p: runs[p]["steps"] for p in runs},
             "wall_median_s": {p: statistics.median(v) for p, v in walls.items()},
             "wall_all_s": walls, "compile_s": {p: runs[p]["compile_s"] for p in runs},
             "l1_rho_cuda": norms.errors(sol, problem)["L1"]["rho"], "device": runs["cuda-block"]["device"]}
@@ -92,9 +94,13 @@ def batched_throughput(cases=32):
 
 
 if __name__ == "__main__":
-    outdir = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
+    outdir = Path(next((a for a in sys.argv[1:] if not a.startswith("--")), "."))
     result = {"host": platform.node(), "seed": compare_seed()}
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+    for density, r in result["seed"].items():
+        print(density, "max |cuda - cpu| / max |cpu| per field:", json.dumps(r["max_diff_over_field_max"]))
+    if "--seed-only" in sys.argv:
+        sys.exit(0)
     result["batched"] = batched_throughput()
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     result["speed_vs_error"] = speed_vs_error()
