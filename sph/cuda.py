@@ -19,6 +19,11 @@ THREADS = 128
 SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
 # scenes up to this many particles run their whole time loop in one block (k_block_loop)
 ONE_BLOCK_MAX = 4096
+# from this many cells on, the launch-per-phase step scans the counts in tiles of
+# SCAN_TILE cells over many blocks: in one block, each of the 1024 threads sums ncell /
+# 1024 cells in series, 2.35 ms of a 23.7 ms step at 1e7 particles (8e5 cells, H100)
+TILED_SCAN_MIN = 1 << 16
+SCAN_TILE = 8 if config.ENABLE_CUDASIM else THREADS
 # the state arrays each scene kernel takes, in order (the tests compile them from these)
 KERNEL_ARGS = {
     "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
@@ -101,6 +106,52 @@ def _block_scan(cell_count, cell_start, cursor):
 def _scan(cell_count, cell_start, cursor, ctl):
     if ctl[DONE] == 0.0:
         _block_scan(cell_count, cell_start, cursor)
+
+
+@cuda.jit
+def _tile_sums(cell_count, sums, ctl):
+    """sums[b] = the counts of tile b (cells b * SCAN_TILE onwards), by a tree in shared
+    memory: the tiled scan's first pass."""
+    if ctl[DONE] != 0.0:
+        return
+    tile = cuda.shared.array(SCAN_TILE, dtype=np.int64)
+    t = cuda.threadIdx.x
+    i = cuda.blockIdx.x * SCAN_TILE + t
+    tile[t] = cell_count[i] if i < cell_count.size else 0
+    cuda.syncthreads()
+    width = SCAN_TILE // 2
+    while width > 0:
+        if t < width:
+            tile[t] += tile[t + width]
+        cuda.syncthreads()
+        width //= 2
+    if t == 0:
+        sums[cuda.blockIdx.x] = tile[0]
+
+
+@cuda.jit
+def _tile_scan(cell_count, offsets, cell_start, cursor, ctl):
+    """The tiled scan's last pass: each tile's exclusive prefix sum in shared memory,
+    plus the tile's offset (the exclusive scan of the tile sums)."""
+    if ctl[DONE] != 0.0:
+        return
+    tile = cuda.shared.array(SCAN_TILE, dtype=np.int64)
+    t = cuda.threadIdx.x
+    i = cuda.blockIdx.x * SCAN_TILE + t
+    v = cell_count[i] if i < cell_count.size else 0
+    tile[t] = v
+    cuda.syncthreads()
+    offset = 1
+    while offset < SCAN_TILE:
+        u = tile[t - offset] if t >= offset else 0
+        cuda.syncthreads()
+        tile[t] += u
+        cuda.syncthreads()
+        offset *= 2
+    if i < cell_count.size:
+        start = offsets[cuda.blockIdx.x] + tile[t] - v
+        cell_start[i] = start
+        cursor[i] = start
 
 
 @cuda.jit
@@ -405,6 +456,11 @@ class CudaBackend:
         self.spare = {k: cuda.device_array_like(self.s[k]) for k in PERMUTED}
         self.order = cuda.device_array(self.n, dtype=np.int64)
         self.cursor = cuda.device_array_like(self.s["cell_start"])
+        ncell = self.s["cell_start"].size
+        self.tiled = ncell >= TILED_SCAN_MIN
+        tiles = (ncell + SCAN_TILE - 1) // SCAN_TILE
+        self.tile_sums, self.tile_offsets, self.tile_cursor = (cuda.device_array(tiles, dtype=np.int64)
+                                                               for _ in range(3))
 
     def _phases(self):
         """The launches of one step, in order, as (name, launch) pairs: what
@@ -427,7 +483,14 @@ class CudaBackend:
             _count[b, THREADS](s["keys"], s["cell_count"], s["ctl"])
 
         def scan():
-            _scan[1, SCAN_THREADS](s["cell_count"], s["cell_start"], self.cursor, s["ctl"])
+            if self.tiled:
+                tiles = self.tile_sums.size
+                _tile_sums[tiles, SCAN_TILE](s["cell_count"], self.tile_sums, s["ctl"])
+                _scan[1, SCAN_THREADS](self.tile_sums, self.tile_offsets, self.tile_cursor, s["ctl"])
+                _tile_scan[tiles, SCAN_TILE](s["cell_count"], self.tile_offsets, s["cell_start"], self.cursor,
+                                            s["ctl"])
+            else:
+                _scan[1, SCAN_THREADS](s["cell_count"], s["cell_start"], self.cursor, s["ctl"])
 
         def scatter():
             _scatter[b, THREADS](s["keys"], self.cursor, self.order, s["ctl"])

@@ -1,6 +1,7 @@
 """Run a few steps of small scenes on the CPU backend and on the CUDA backend under
 numba's simulator (NUMBA_ENABLE_CUDASIM=1 must be set before numba is imported), the
-latter both launch per phase and as the one-block time loop, and print the largest
+latter launch per phase (with the one-block or the tiled scan of the cell counts) and as
+the one-block time loop, and print the largest
 relative difference of each CUDA path from the CPU per field as JSON. Used by
 test_cuda_simulator."""
 import json
@@ -27,7 +28,7 @@ CASES = {
 
 # the one-block loop runs 64 simulated threads with barriers, so it takes the small cases
 BOTH = ("cuda-phases", "cuda-block")
-PATHS = {"sod-summation": ("cuda-phases",), "wave-continuity-periodic": BOTH, "walls-summation": BOTH,
+PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": BOTH, "walls-summation": BOTH,
          "sod-every-term": BOTH, "sod-float32": ("cuda-phases",)}
 
 
@@ -45,6 +46,9 @@ def compare(name):
             be = CudaBackend(bodies, scene.n)
             be.one_block = key == "cuda-block"
         be.load(host)
+        if key == "cuda-tiled":  # the tiled scan of large grids, on this small one
+            be.tiled = True
+            tiles = be.tile_sums.size
         be.init()
         be.run_steps(steps)
         out[key] = engine._sorted(be.fetch(engine.OUTPUT))
@@ -57,6 +61,8 @@ def compare(name):
             for path in PATHS[name]}
     diff["steps"] = {k: out[k]["steps"] for k in ("cpu",) + PATHS[name]}
     diff["n"] = scene.n
+    if "cuda-tiled" in PATHS[name]:
+        diff["tiles"] = tiles
     return diff
 
 

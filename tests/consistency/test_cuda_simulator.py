@@ -15,7 +15,7 @@ def differences():
     return simulated.result(SIM_SCRIPT)
 
 
-CASES = [("sod-summation", "cuda-phases"), ("sod-float32", "cuda-phases")] + [
+CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases")] + [
     (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term")
     for p in ("cuda-phases", "cuda-block")]
 
@@ -26,3 +26,7 @@ def test_cpu_and_simulated_cuda_agree(differences, case, path):
     assert diff["steps"]["cpu"] == diff["steps"][path] > 0
     for field in ("pos", "vel", "rho", "e", "p"):
         assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])
+
+
+def test_tiled_scan_spans_several_tiles(differences):
+    assert differences["sod-summation"]["tiles"] >= 3  # so tile offsets are exercised

@@ -23,6 +23,8 @@ SHARED = {
     "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl"),
     "_order_cells": ("keys", "cell_start", "cell_count", "ctl"), "_reduce_dt": ("dt_i", "kind", "ctl"),
     "_gather": ("keys", "ctl") + sph_cuda.PERMUTED * 2,
+    "_tile_sums": ("cell_count", "cell_start", "ctl"),
+    "_tile_scan": ("cell_count", "cell_start", "cell_start", "cell_start", "ctl"),
 }
 
 
