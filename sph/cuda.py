@@ -74,6 +74,19 @@ def _zero(cell_count, ctl):
 
 
 @cuda.jit(device=True)
+def _inclusive_scan(buf, t, size):
+    """Inclusive prefix sum of buf[:size] in shared memory (Hillis-Steele), thread t of
+    the block holding buf[t]; every thread of the block must call it."""
+    offset = 1
+    while offset < size:
+        v = buf[t - offset] if t >= offset else 0
+        cuda.syncthreads()
+        buf[t] += v
+        cuda.syncthreads()
+        offset *= 2
+
+
+@cuda.jit(device=True)
 def _block_scan(cell_count, cell_start, cursor):
     """Exclusive prefix sum of the counts by one block of SCAN_THREADS threads, each
     scanning a chunk."""
@@ -88,13 +101,7 @@ def _block_scan(cell_count, cell_start, cursor):
         s += cell_count[k]
     partial[t] = s
     cuda.syncthreads()
-    offset = 1
-    while offset < SCAN_THREADS:
-        v = partial[t - offset] if t >= offset else 0
-        cuda.syncthreads()
-        partial[t] += v
-        cuda.syncthreads()
-        offset *= 2
+    _inclusive_scan(partial, t, SCAN_THREADS)
     run = partial[t] - s
     for k in range(lo, hi):
         cell_start[k] = run
@@ -141,13 +148,7 @@ def _tile_scan(cell_count, offsets, cell_start, cursor, ctl):
     v = cell_count[i] if i < cell_count.size else 0
     tile[t] = v
     cuda.syncthreads()
-    offset = 1
-    while offset < SCAN_TILE:
-        u = tile[t - offset] if t >= offset else 0
-        cuda.syncthreads()
-        tile[t] += u
-        cuda.syncthreads()
-        offset *= 2
+    _inclusive_scan(tile, t, SCAN_TILE)
     if i < cell_count.size:
         start = offsets[cuda.blockIdx.x] + tile[t] - v
         cell_start[i] = start
