@@ -247,6 +247,15 @@ def make_backend(name, scene):
 OUTPUT = ("pid", "pos", "vel", "rho", "e", "p", "m", "h", "kind")
 
 
+def pressure(state, gamma, terms):
+    """The pressure the scheme works with, per particle of an output state: with
+    pressure-energy the smoothed one of the last density pass (its energies are the
+    step's predicted ones, O(dt^2) from the final ones), else (gamma - 1) rho e."""
+    if "pressure-energy" in terms:
+        return state["p"]
+    return (gamma - 1.0) * state["rho"] * state["e"]
+
+
 def run(scene, backend="auto", check_every=64, snapshots=0):
     """Advance a scene to t_end. Returns a dict with the host state (sorted by pid),
     t, steps, wall_s (the time loop alone), compile_s, backend, device, and `frames`:

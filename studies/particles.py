@@ -29,9 +29,7 @@ def to_solution(result, problem, method, scene):
     st = result["state"]
     fluid = st["kind"] == 0
     rho, e = st["rho"][fluid], st["e"][fluid]
-    # pressure-energy's pressure is the smoothed one of the last density pass (its
-    # energies are the step's predicted ones, O(dt^2) from the final ones)
-    p = st["p"][fluid] if "pressure-energy" in scene.terms else (problem.gamma - 1.0) * rho * e
+    p = engine.pressure(st, problem.gamma, scene.terms)[fluid]
     fields = {"rho": rho, "v": st["vel"][0][fluid], "p": p, "e": e,
               "m": st["m"][fluid], "h": st["h"][fluid]}
     return make_solution(st["pos"][0][fluid], fields, t=result["t"], solver="sph", method=method,

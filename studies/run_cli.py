@@ -53,5 +53,5 @@ def _run(args, report):
     if args.snapshots:
         from studies import snapshots
         path = snapshots.write_xdmf(result["frames"] + [dict(result["state"], t=result["t"])],
-                                    problem, args.out)
+                                    problem, method["terms"], args.out)
         print(f"wrote {path}")

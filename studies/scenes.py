@@ -7,7 +7,8 @@ x0 - k dx_L and right ones at x0 + k dx_R (k = 1, 2, ...), exactly the seed arti
 layout (`lattice = "seed"`), or with `lattice = "centred"` at x0 -+ (k - 1/2) dx, each
 particle at the centre of its own volume m / rho so that the volumes tile the tube: at a
 contact the seed layout leaves a gap of (dx_L + dx_R) / 2 that no particle covers, and
-kernel sums across the jump come out short by up to a quarter (stationary contact). The density wave gets equal masses placed by inverting its cumulative mass.
+kernel sums across the jump come out short by up to a quarter (stationary contact). The
+density wave gets equal masses placed by inverting its cumulative mass.
 The smoothing length is uniform: the scene's `h`, or `eta` times the coarsest initial
 spacing (the default 4/3 is the seed's h / dx on its coarse side). A per-particle h that
 follows the local spacing is not offered: with equal masses h then jumps by the density

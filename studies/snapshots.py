@@ -11,19 +11,21 @@ import tempfile
 
 import numpy as np
 
+from sph.engine import pressure
+
 FIELDS = ("rho", "v", "p", "e", "m", "h")
 
 
-def _frame_fields(frame, gamma):
+def _frame_fields(frame, gamma, terms):
     fluid = frame["kind"] == 0
-    rho, e = frame["rho"][fluid], frame["e"][fluid]
-    return frame["pos"][:, fluid], {"rho": rho, "v": frame["vel"][0][fluid], "e": e,
-                                    "p": (gamma - 1.0) * rho * e, "m": frame["m"][fluid],
-                                    "h": frame["h"][fluid]}
+    return frame["pos"][:, fluid], {"rho": frame["rho"][fluid], "v": frame["vel"][0][fluid],
+                                    "e": frame["e"][fluid], "p": pressure(frame, gamma, terms)[fluid],
+                                    "m": frame["m"][fluid], "h": frame["h"][fluid]}
 
 
-def write_xdmf(frames, problem, out):
-    """Write frames (engine states with a `t`) next to `out` as NAME.xdmf + NAME.h5."""
+def write_xdmf(frames, problem, terms, out):
+    """Write frames (engine states with a `t`) of a scene with these terms next to `out`
+    as NAME.xdmf + NAME.h5."""
     import h5py
 
     out = Path(out)
@@ -34,7 +36,7 @@ def write_xdmf(frames, problem, out):
     try:
         with h5py.File(tmp_h5, "w") as f:
             for k, frame in enumerate(frames):
-                pos, fields = _frame_fields(frame, problem.gamma)
+                pos, fields = _frame_fields(frame, problem.gamma, terms)
                 n = pos.shape[1]
                 points = np.zeros((n, 3))
                 points[:, :pos.shape[0]] = pos.T
