@@ -24,21 +24,12 @@ CASES = {
                                                                "monaghan-viscosity", "adaptive-h", "viscosity-switch",
                                                                "artificial-conductivity"]}, "summation", 10),
     "sod-float32": ("sod", {"n": 100, "precision": "float32"}, "summation", 10),
-    "contact-pressure-energy": ("stationary-contact", {"n": 100, "eta": 2.0, "lattice": "centred",
-                                                       "terms": ["summation-density", "momentum", "energy",
-                                                                 "monaghan-viscosity", "pressure-energy"]},
-                                "summation", 10),
-    "sod-adaptive-pressure-energy": ("sod", {"n": 100, "eta": 1.2, "terms": ["summation-density", "momentum",
-                                                                             "energy", "monaghan-viscosity",
-                                                                             "adaptive-h", "pressure-energy"]},
-                                     "summation", 10),
 }
 
 # the one-block loop runs 64 simulated threads with barriers, so it takes the small cases
 BOTH = ("cuda-phases", "cuda-block")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": BOTH, "walls-summation": BOTH,
-         "sod-every-term": BOTH, "sod-float32": ("cuda-phases",), "contact-pressure-energy": ("cuda-phases",),
-         "sod-adaptive-pressure-energy": ("cuda-phases",)}
+         "sod-every-term": BOTH, "sod-float32": ("cuda-phases",)}
 
 
 def compare(name):

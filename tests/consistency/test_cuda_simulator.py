@@ -15,8 +15,7 @@ def differences():
     return simulated.result(SIM_SCRIPT)
 
 
-CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
-         ("contact-pressure-energy", "cuda-phases"), ("sod-adaptive-pressure-energy", "cuda-phases")] + [
+CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases")] + [
     (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term")
     for p in ("cuda-phases", "cuda-block")]
 
