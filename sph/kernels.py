@@ -21,13 +21,23 @@ def make_kernel(name, dim):
     if dim not in (1, 2, 3):
         raise ValueError(f"dim = {dim!r}: must be 1, 2 or 3")
     sigma = _SIGMA[name][dim - 1]
-    d = float(dim)
+
+    # h ** dim with a float exponent compiles to the GPU's accurate pow (a call of some
+    # hundred FP64 instructions per pair); powers of 1 / h by multiplication instead
+    @numba.njit(inline="always")
+    def inv_pow(h, k):
+        x = 1.0 / h
+        y = x
+        for _ in range(k - 1):
+            y *= x
+        return x, y
 
     if name == "cubic":
         @numba.njit(inline="always")
         def w(r, h):
-            q = r / h
-            norm = sigma / h**d
+            x, xd = inv_pow(h, dim)
+            q = r * x
+            norm = sigma * xd
             if q < 1.0:
                 return norm * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
             if q < 2.0:
@@ -37,8 +47,9 @@ def make_kernel(name, dim):
 
         @numba.njit(inline="always")
         def dwdr(r, h):
-            q = r / h
-            norm = sigma / h ** (d + 1.0)
+            x, xd = inv_pow(h, dim + 1)
+            q = r * x
+            norm = sigma * xd
             if q < 1.0:
                 return norm * (-3.0 * q + 2.25 * q * q)
             if q < 2.0:
@@ -49,35 +60,39 @@ def make_kernel(name, dim):
         # Wendland C2 for 1D: (1 - q/2)^3 (1 + 3q/2)
         @numba.njit(inline="always")
         def w(r, h):
-            q = r / h
+            x = 1.0 / h
+            q = r * x
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
-            return sigma / h * t * t * t * (1.0 + 1.5 * q)
+            return sigma * x * t * t * t * (1.0 + 1.5 * q)
 
         @numba.njit(inline="always")
         def dwdr(r, h):
-            q = r / h
+            x = 1.0 / h
+            q = r * x
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
-            return sigma / (h * h) * (-3.0 * q * t * t)
+            return sigma * x * x * (-3.0 * q * t * t)
     else:
         # Wendland C2 for 2D and 3D: (1 - q/2)^4 (1 + 2q)
         @numba.njit(inline="always")
         def w(r, h):
-            q = r / h
+            x, xd = inv_pow(h, dim)
+            q = r * x
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
-            return sigma / h**d * t * t * t * t * (1.0 + 2.0 * q)
+            return sigma * xd * t * t * t * t * (1.0 + 2.0 * q)
 
         @numba.njit(inline="always")
         def dwdr(r, h):
-            q = r / h
+            x, xd = inv_pow(h, dim + 1)
+            q = r * x
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
-            return sigma / h ** (d + 1.0) * (-5.0 * q * t * t * t)
+            return sigma * xd * (-5.0 * q * t * t * t)
 
     return w, dwdr
