@@ -1,10 +1,11 @@
 """Batched sweeps on the GPU: many small scenes advanced together, one block each, in
 one launch per `check_every` steps (`k_batch_loop`).
 
-Scenes batch together when they compile to the same bodies (same terms, kernel, gamma
-and coefficients) and each fits one block. Each case keeps its own particles, cells and
-control values, so it is isolated from the others: it runs the same code on the same
-numbers as alone in the one-block loop, and a case that fails stops alone."""
+Scenes batch together when they compile to the same bodies (same terms, kernel,
+boundary and precision; the coefficients may differ) and each fits one block. Each case
+keeps its own particles, cells, control values and parameters, so it is isolated from
+the others: it runs the same code on the same numbers as alone in the one-block loop,
+and a case that fails stops alone."""
 import time
 
 import numpy as np
@@ -12,8 +13,8 @@ import numpy as np
 from sph import bodies as B
 from sph import engine
 
-PER_CASE = ("grid_f", "grid_i", "ctl", "fail")   # stacked: one row per case
-PER_CELL = ("cell_start", "cell_count")          # concatenated along cells
+PER_CASE = ("grid_f", "grid_i", "ctl", "fail", "par")  # stacked: one row per case
+PER_CELL = ("cell_start", "cell_count")                 # concatenated along cells
 
 
 def batch_key(scene):

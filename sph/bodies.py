@@ -9,7 +9,9 @@ scene asked for, so an unused term is neither compiled nor branched on at run ti
 Layout: positions and velocities are (dim, N); scalars are (N,). Particles are sorted
 by cell before each density pass, so a cell's particles are contiguous. `grid_f` holds
 [lo_0.., inv_cell_0.., period_0, wall_lo, wall_hi]; `grid_i` holds [ncell_0.., stride_0..].
-`ctl` holds the time-loop control values named below, on the device.
+`ctl` holds the time-loop control values named below, on the device; `par` the scene's
+physics parameters (PAR), read at run time, so scenes that differ only in them share
+one compiled set of bodies.
 """
 import math
 
@@ -32,7 +34,11 @@ PERMUTED = ("pid", "pos", "vel", "acc_old", "m", "h", "rho", "e", "p", "c", "de_
 # the whole engine state, in the order the backends pass it
 STATE = ("pid", "pos", "vel", "acc", "acc_old", "m", "h", "rho", "e", "p", "c", "de", "de_old",
          "drho", "drho_old", "kind", "keys", "cell_start", "cell_count", "dt_i", "grid_f", "grid_i",
-         "ctl", "fail", "alpha", "dalpha", "dalpha_old", "omega")
+         "ctl", "fail", "alpha", "dalpha", "dalpha_old", "omega", "par")
+# par slots: the scene's parameters of the same names
+PAR = ("gamma", "alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta", "alpha_min", "switch_sigma",
+       "eta")
+GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA = range(len(PAR))
 FROZEN = 1
 # adaptive h: Newton iterations at most, and the relative change in h that ends them
 H_ITERATIONS = 30
@@ -42,8 +48,7 @@ H_TOLERANCE = 1e-10
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 3}
 
 
-def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.01,
-                cfl=0.3, cfl_force=0.25, alpha_u=1.0, delta=0.1, alpha_min=0.1, switch_sigma=0.1, eta=1.2):
+def make_bodies(dim, kernel, terms, boundary):
     """Compile the bodies for one scene specification; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
     continuity = "continuity-density" in terms
@@ -59,8 +64,6 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
     walls = mode == 2
     open_ends = mode == 3
     noff = 3**dim
-    g = gamma
-    gm2 = (gamma - 1.0) ** 2
 
     @numba.njit(inline="always")
     def coord(x, k, grid_f, grid_i):
@@ -169,7 +172,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         return rs, drs, ys, dys
 
     @numba.njit
-    def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega):
+    def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par):
         """Summation density, then the EOS. Fixed h: rho_i = sum_j m_j W(r_ij, h_ij) with
         the pair length h_ij = (h_i + h_j) / 2 the forces use (with a gather length h_i
         instead, a jump in h unbalances the pressure at the contact). Adaptive h: h_i and
@@ -181,8 +184,10 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         one the forces need (Hopkins 2013: f_ij = 1 - A_i / e_j)."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
+        g = par[GAMMA]
         hi = h[i]
         if adaptive:
+            eta = par[ETA]
             cap = 1.0 / (SUPPORT * grid_f[dim])
             for k in range(1, dim):
                 cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
@@ -209,7 +214,7 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
 
     @numba.njit
     def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha, omega):
+               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha, omega, par):
         """Momentum and energy equations in Monaghan's symmetric form; where the scene
         asks for them the continuity equation, density diffusion (Molteni & Colagrossi
         2009, with the pair's h and mean sound speed), artificial conductivity and the
@@ -223,6 +228,8 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         with adaptive h each side takes its own kernel and its factor f_ij = 1 - A_i / e_j."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
+        alpha, beta, eps, alpha_u, delta = par[ALPHA], par[BETA], par[EPS], par[ALPHA_U], par[DELTA]
+        gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
         pri = pi / (rhoi * rhoi)
         gri = pri / omega[i] if adaptive else pri
@@ -307,16 +314,16 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
             drho[i] = divi + drhoi
         if switch:
             source = max(divi / rhoi, 0.0) * (alpha - ai)
-            dalpha[i] = source - (ai - alpha_min) * switch_sigma * ci / hi
+            dalpha[i] = source - (ai - par[ALPHA_MIN]) * par[SWITCH_SIGMA] * ci / hi
         amag = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-        limit = cfl * hi / vsig
+        limit = par[CFL] * hi / vsig
         if amag > 0.0:
-            limit = min(limit, cfl_force * math.sqrt(hi / amag))
+            limit = min(limit, par[CFL_FORCE] * math.sqrt(hi / amag))
         dt_i[i] = limit
 
     @numba.njit
     def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                alpha_p, dalpha, dalpha_old):
+                alpha_p, dalpha, dalpha_old, par):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
         v, e (and rho) at the end of the step; keep the old rates for the correction.
         Frozen particles keep their state and drift with their own velocity, so a buffer
@@ -348,12 +355,12 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
         if continuity:
             rho[i] += drho[i] * dt
             drho_old[i] = drho[i]
-            p[i] = physics.pressure(rho[i], e[i], g)
-            c[i] = physics.sound_speed(rho[i], p[i], g)
+            p[i] = physics.pressure(rho[i], e[i], par[GAMMA])
+            c[i] = physics.sound_speed(rho[i], p[i], par[GAMMA])
 
     @numba.njit
     def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl,
-                alpha_p, dalpha, dalpha_old):
+                alpha_p, dalpha, dalpha_old, par):
         """Second kick: replace the predicted half of the step by the new rates, then
         check the particle's state. Records the lowest failing id (deterministic)."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
@@ -368,13 +375,13 @@ def make_bodies(dim, kernel, terms, boundary, gamma, alpha=1.0, beta=1.0, eps=0.
                 code = 3
         e[i] += (de[i] - de_old[i]) * half
         if switch:  # clipped: one explicit step at a strong shock can overshoot alpha
-            alpha_p[i] = min(max(alpha_p[i] + (dalpha[i] - dalpha_old[i]) * half, alpha_min), alpha)
+            alpha_p[i] = min(max(alpha_p[i] + (dalpha[i] - dalpha_old[i]) * half, par[ALPHA_MIN]), par[ALPHA])
         if not (e[i] > 0.0 and math.isfinite(e[i])):
             code = 2
         if continuity:
             rho[i] += (drho[i] - drho_old[i]) * half
-            p[i] = physics.pressure(rho[i], e[i], g)
-            c[i] = physics.sound_speed(rho[i], p[i], g)
+            p[i] = physics.pressure(rho[i], e[i], par[GAMMA])
+            c[i] = physics.sound_speed(rho[i], p[i], par[GAMMA])
         if not (rho[i] > 0.0 and math.isfinite(rho[i])):
             code = 1
         if code == 0:

@@ -60,7 +60,7 @@ def build(bodies):
     @jit
     def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
-                 omega):
+                 omega, par):
         """Sort, density + EOS, forces and the time-step reduction."""
         if ctl[DONE] != 0.0:
             return
@@ -69,10 +69,10 @@ def build(bodies):
                      keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old)
         if not continuity:
             for i in numba.prange(n):
-                density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega)
+                density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par)
         for i in numba.prange(n):
             forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-                   cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha, omega)
+                   cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha, omega, par)
         dt_min = np.inf
         for i in range(n):
             if kind[i] != FROZEN:
@@ -82,7 +82,7 @@ def build(bodies):
     @jit
     def run_steps(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                   kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                  dalpha_old, omega):
+                  dalpha_old, omega, par):
         n = pid.size
         codes = np.zeros(n, dtype=np.int64)
         for _ in range(steps):
@@ -90,13 +90,13 @@ def build(bodies):
                 break
             for i in numba.prange(n):
                 advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                        alpha, dalpha, dalpha_old)
+                        alpha, dalpha, dalpha_old, par)
             evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
-                     omega)
+                     omega, par)
             for i in numba.prange(n):
                 codes[i] = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
-                                   drho_old, kind, ctl, alpha, dalpha, dalpha_old)
+                                   drho_old, kind, ctl, alpha, dalpha, dalpha_old, par)
             for i in range(n):
                 if codes[i] != 0:
                     fail[0] = min(fail[0], codes[i])
@@ -105,10 +105,10 @@ def build(bodies):
     @numba.njit
     def init(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
              kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha, dalpha_old,
-             omega):
+             omega, par):
         evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
-                 omega)
+                 omega, par)
         finish(ctl, fail)
 
     return init, run_steps

@@ -28,13 +28,13 @@ SCAN_TILE = 8 if config.ENABLE_CUDASIM else THREADS
 KERNEL_ARGS = {
     "k_keys": ("pos", "keys", "grid_f", "grid_i", "ctl"),
     "k_density": ("pos", "m", "h", "rho", "e", "p", "c", "kind", "cell_start", "cell_count", "grid_f",
-                  "grid_i", "ctl", "omega"),
+                  "grid_i", "ctl", "omega", "par"),
     "k_forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind", "acc", "de", "drho", "dt_i",
-                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl", "alpha", "dalpha", "omega"),
+                 "cell_start", "cell_count", "grid_f", "grid_i", "ctl", "alpha", "dalpha", "omega", "par"),
     "k_advance": ("pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
-                  "drho_old", "kind", "grid_f", "ctl", "alpha", "dalpha", "dalpha_old"),
+                  "drho_old", "kind", "grid_f", "ctl", "alpha", "dalpha", "dalpha_old", "par"),
     "k_correct": ("pid", "pos", "vel", "acc", "acc_old", "rho", "e", "p", "c", "de", "de_old", "drho",
-                  "drho_old", "kind", "ctl", "fail", "alpha", "dalpha", "dalpha_old"),
+                  "drho_old", "kind", "ctl", "fail", "alpha", "dalpha", "dalpha_old", "par"),
     "k_finish": ("ctl", "fail"),
 }
 # its registers must allow a full block (the simulator's jit takes no launch bounds)
@@ -295,36 +295,36 @@ def _build(bodies):
             keys[i] = cell_of(i, pos, grid_f, grid_i)
 
     @cuda.jit
-    def k_density(pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega):
+    def k_density(pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par):
         i = cuda.grid(1)
         if i < m.size:
-            density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega)
+            density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par)
 
     @cuda.jit
     def k_forces(pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                 grid_f, grid_i, ctl, alpha, dalpha, omega):
+                 grid_f, grid_i, ctl, alpha, dalpha, omega, par):
         i = cuda.grid(1)
         if i < m.size:
             forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                   grid_f, grid_i, ctl, alpha, dalpha, omega)
+                   grid_f, grid_i, ctl, alpha, dalpha, omega, par)
 
     @cuda.jit
     def k_advance(pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                  alpha, dalpha, dalpha_old):
+                  alpha, dalpha, dalpha_old, par):
         i = cuda.grid(1)
         if i == 0 and ctl[DONE] == 0.0:  # this step's reduction starts afresh; the last one's
             ctl[DT_MIN] = math.inf       # minimum stayed readable, as on the CPU
         if i < rho.size:
             advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                    alpha, dalpha, dalpha_old)
+                    alpha, dalpha, dalpha_old, par)
 
     @cuda.jit
     def k_correct(pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl, fail,
-                  alpha, dalpha, dalpha_old):
+                  alpha, dalpha, dalpha_old, par):
         i = cuda.grid(1)
         if i < rho.size:
             code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
-                           kind, ctl, alpha, dalpha, dalpha_old)
+                           kind, ctl, alpha, dalpha, dalpha_old, par)
             if code != 0:
                 cuda.atomic.min(fail, 0, code)
 
@@ -338,8 +338,8 @@ def _build(bodies):
     @cuda.jit(device=True)
     def block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                     dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
-                     drho_old2, kind2, alpha2, dalpha_old2):
+                     dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                     de_old2, drho_old2, kind2, alpha2, dalpha_old2):
         """The whole time loop of one scene in one block: the same bodies and the same
         stable sort as the launch-per-phase step, with block barriers between phases
         instead of launches, so `steps` steps cost one launch."""
@@ -350,7 +350,7 @@ def _build(bodies):
                 break
             for i in range(t, n, nt):
                 advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                        alpha, dalpha, dalpha_old)
+                        alpha, dalpha, dalpha_old, par)
                 keys[i] = cell_of(i, pos, grid_f, grid_i)
             for cell in range(t, ncell, nt):
                 cell_count[cell] = 0
@@ -378,18 +378,19 @@ def _build(bodies):
             cuda.syncthreads()
             if not continuity:
                 for i in range(t, n, nt):
-                    density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega)
+                    density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega,
+                            par)
                 cuda.syncthreads()
             mine = math.inf
             for i in range(t, n, nt):
                 forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start, cell_count,
-                       grid_f, grid_i, ctl, alpha, dalpha, omega)
+                       grid_f, grid_i, ctl, alpha, dalpha, omega, par)
                 if kind[i] != FROZEN:
                     mine = min(mine, dt_i[i])
             dt_min = _block_min(mine)
             for i in range(t, n, nt):
                 code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
-                               kind, ctl, alpha, dalpha, dalpha_old)
+                               kind, ctl, alpha, dalpha, dalpha_old, par)
                 if code != 0:
                     cuda.atomic.min(fail, 0, code)
             cuda.syncthreads()
@@ -401,17 +402,18 @@ def _build(bodies):
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                     dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
-                     drho_old2, kind2, alpha2, dalpha_old2):
+                     dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                     de_old2, drho_old2, kind2, alpha2, dalpha_old2):
         block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                    kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                   dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                   dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
                    drho_old2, kind2, alpha2, dalpha_old2)
 
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_batch_loop(steps, offsets, cell_offsets, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old,
                      drho, drho_old, kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha,
-                     dalpha, dalpha_old, omega, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                     dalpha, dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2,
+                     p2, c2,
                      de_old2, drho_old2, kind2, alpha2, dalpha_old2):
         """Many scenes at once, one block each: block b runs the time loop of case b on
         its slices of the concatenated arrays (particles offsets[b]:offsets[b + 1], cells
@@ -424,7 +426,7 @@ def _build(bodies):
                    h[lo:hi], rho[lo:hi], e[lo:hi], p[lo:hi], c[lo:hi], de[lo:hi], de_old[lo:hi], drho[lo:hi],
                    drho_old[lo:hi], kind[lo:hi], keys[lo:hi], cell_start[cl:ch], cell_count[cl:ch], dt_i[lo:hi],
                    grid_f[b], grid_i[b], ctl[b], fail[b], alpha[lo:hi], dalpha[lo:hi], dalpha_old[lo:hi],
-                   omega[lo:hi], order[lo:hi], cursor[cl:ch], pid2[lo:hi], pos2[:, lo:hi], vel2[:, lo:hi],
+                   omega[lo:hi], par[b], order[lo:hi], cursor[cl:ch], pid2[lo:hi], pos2[:, lo:hi], vel2[:, lo:hi],
                    acc_old2[:, lo:hi], m2[lo:hi], h2[lo:hi], rho2[lo:hi], e2[lo:hi], p2[lo:hi], c2[lo:hi],
                    de_old2[lo:hi], drho_old2[lo:hi], kind2[lo:hi], alpha2[lo:hi], dalpha_old2[lo:hi])
 

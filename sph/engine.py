@@ -187,38 +187,24 @@ def initial_state(scene):
         "kind": np.where(frozen, B.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
-        "fail": np.array([B.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n)})
+        "fail": np.array([B.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
+        "par": np.array([float(getattr(scene, name)) for name in B.PAR])})
     return {k: state[k] for k in STATE}
 
 
 _BODIES = {}
 
 
-# the scene parameters each optional term reads; a parameter no listed term reads takes
-# its default in the compiled bodies, so scenes that differ only there share them
-TERM_PARAMS = {"monaghan-viscosity": ("alpha", "beta", "eps"), "artificial-conductivity": ("alpha_u",),
-               "density-diffusion": ("delta",), "viscosity-switch": ("alpha_min", "switch_sigma"),
-               "adaptive-h": ("eta",)}
-
-
-def _body_params(scene):
-    used = {name for term in scene.terms for name in TERM_PARAMS.get(term, ())}
-    names = [name for names in TERM_PARAMS.values() for name in names]
-    return {name: getattr(scene if name in used else Scene, name) for name in names}
-
-
 def compile_key(scene):
-    """What the compiled bodies depend on: scenes with equal keys share them."""
-    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.gamma, scene.cfl,
-            scene.cfl_force, scene.precision) + tuple(_body_params(scene).items())
+    """What the compiled bodies depend on: scenes with equal keys share them (the
+    physics parameters are read at run time from `par`)."""
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.precision)
 
 
 def compiled_bodies(scene):
     key = compile_key(scene)
     if key not in _BODIES:
-        _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
-                                     scene.gamma, cfl=scene.cfl, cfl_force=scene.cfl_force,
-                                     **_body_params(scene))
+        _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary)
     return _BODIES[key]
 
 

@@ -1,7 +1,8 @@
 """Batched scenes against the same scenes run alone through engine.run, on the CUDA
 backend under numba's simulator (NUMBA_ENABLE_CUDASIM=1 set before numba is imported)
 and on the CPU: largest relative differences per field and the step counts, as JSON.
-Used by test_batch_simulator. The three cases differ in size, so in cells and steps."""
+Used by test_batch_simulator. The three cases differ in size, so in cells and steps, and
+in viscosity: each reads its own parameters."""
 import json
 
 import numpy as np
@@ -10,12 +11,13 @@ from sph import batch, engine
 from studies import scenes
 
 SIZES = (70, 100, 140)
+ALPHAS = (1.0, 0.8, 1.2)
 
 
 def main():
     built = []
-    for n in SIZES:
-        problem, method = scenes.method_for("sod", {"n": n})
+    for n, alpha in zip(SIZES, ALPHAS):
+        problem, method = scenes.method_for("sod", {"n": n, "alpha": alpha})
         built.append(scenes.build(problem, method))
     for s in built:  # a handful of steps keeps the simulator quick
         s.t_end = 0.02

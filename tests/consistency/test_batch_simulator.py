@@ -30,7 +30,10 @@ def test_batched_cases_match_lone_runs(result):
 
 def test_mixed_specifications_do_not_batch():
     a = scenes.build(*scenes.method_for("sod", {"n": 100}))
-    b = scenes.build(*scenes.method_for("sod", {"n": 100, "alpha": 0.5}))
+    method = scenes.method_for("sod", {"n": 100})[1]
+    b = scenes.build(*scenes.method_for("sod", {"n": 100, "terms": method["terms"] + ["artificial-conductivity"]}))
+    # coefficients are read at run time: a case with another alpha batches with a
+    assert batch.batch_key(scenes.build(*scenes.method_for("sod", {"n": 100, "alpha": 0.5}))) == batch.batch_key(a)
     assert batch.batch_key(a) != batch.batch_key(b)
     with pytest.raises(engine.SceneError, match="one compiled specification"):
         batch.run_batch([a, b])

@@ -12,7 +12,7 @@ import pytest
 from numba import config, cuda, typeof
 
 from sph import cuda as sph_cuda
-from sph import engine
+from sph import batch, engine
 from studies import scenes
 
 pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
@@ -60,7 +60,7 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
     ptx, _ = cuda.compile_ptx(built[-2].py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
     assert ".maxntid 1024" in ptx and "bar.sync" in ptx
     # the batch loop: the same with offsets first and the per-case arrays stacked
-    stacked = {k: np.stack([host[k]] * 2) for k in ("grid_f", "grid_i", "ctl", "fail")}
+    stacked = {k: np.stack([host[k]] * 2) for k in batch.PER_CASE}
     batch_types = ((typeof(1), typeof(host["keys"]), typeof(host["keys"]))
                    + tuple(typeof(stacked.get(k, host[k])) for k in sph_cuda.STATE)
                    + (typeof(host["keys"]), typeof(host["cell_start"]))
