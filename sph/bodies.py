@@ -159,7 +159,7 @@ def make_bodies(dim, kernel, terms, boundary):
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
                     length = hi if adaptive else 0.5 * (hi + h[j])
                     if d2 < (SUPPORT * length) ** 2:
-                        r = math.sqrt(d2)
+                        r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
                         wij = w(r, length)
                         rs += m[j] * wij
                         if pressure_energy:
@@ -260,13 +260,14 @@ def make_bodies(dim, kernel, terms, boundary):
                     reach = max(hi, h[j]) if adaptive else hij
                     if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
                         continue
-                    r = math.sqrt(d2)
+                    r = abs(r0) if dim == 1 else math.sqrt(d2)
+                    inv_r = 1.0 / r  # one FP64 division, where three used to be
                     if adaptive:
-                        fi = dwdr(r, hi) / r
-                        fj = dwdr(r, h[j]) / r
+                        fi = dwdr(r, hi) * inv_r
+                        fj = dwdr(r, h[j]) * inv_r
                         f = 0.5 * (fi + fj)
                     else:
-                        f = dwdr(r, hij) / r  # grad_i W = f * (x_i - x_j)
+                        f = dwdr(r, hij) * inv_r  # grad_i W = f * (x_i - x_j)
                     vj0 = -vel[0, j] if mirror != 0 else vel[0, j]
                     v0 = vel[0, i] - vj0
                     v1 = vel[1, i] - vel[1, j] if dim > 1 else 0.0
@@ -303,7 +304,7 @@ def make_bodies(dim, kernel, terms, boundary):
                         divi += m[j] * f * vr
                     if diffusion:
                         drhoi += delta * hij * (ci + c[j]) * m[j] / rho[j] * (rhoi - rho[j]) * f
-                    vsig = max(vsig, physics.signal_velocity(ci, c[j], vr, r))
+                    vsig = max(vsig, physics.signal_velocity(ci, c[j], vr * inv_r))
         acc[0, i] = a0
         if dim > 1:
             acc[1, i] = a1
