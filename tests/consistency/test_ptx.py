@@ -3,6 +3,7 @@ boundaries: this catches what the simulator lets through (it runs kernels as Pyt
 
 No GPU here: device functions ask the current device for its compute capability, so the
 test supplies one (9.0) in its place."""
+import re
 import types
 
 import numpy as np
@@ -52,7 +53,9 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
     built = sph_cuda._build(engine.compiled_bodies(scene))
     kernels = dict(zip(ARGS, built))
     for name, names in ARGS.items():
-        _ptx(kernels[name], names, host)
+        ptx = _ptx(kernels[name], names, host)
+        if name in ("k_density", "k_forces"):  # no function call per pair (h ** 1.0 once was libdevice's pow)
+            assert not re.search(r"^\s*call", ptx, re.M), name
     # the one-block loop: steps, the state, order and cursor, the spares
     loop_types = ((typeof(1),) + tuple(typeof(host[k]) for k in sph_cuda.STATE)
                   + (typeof(host["keys"]), typeof(host["cell_start"]))

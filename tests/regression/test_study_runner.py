@@ -19,10 +19,11 @@ ROOT = Path(__file__).resolve().parents[2]
 TIMING = ("wall_s",)
 
 
-def reduced(name, resolutions):
+def reduced(name, resolutions, **sweep):
     text = (ROOT / "studies" / f"{name}.toml").read_text()
     data = tomllib.loads(text)
     data["sweep"]["resolution"] = resolutions
+    data["sweep"].update(sweep)
     data["repeats"] = 1
     return study.parse(data, name=name, source=text)
 
@@ -94,7 +95,7 @@ def test_sigkill_mid_study_then_rerun_equals_an_uninterrupted_run(tmp_path):
 
 def test_dask_local_cluster_equals_the_local_executor(tmp_path):
     pytest.importorskip("dask.distributed")
-    s = reduced("sod_convergence", [100, 200])
+    s = reduced("sod_convergence", [100, 200], density=["summation"])  # one SPH compile per worker
     local, _ = runner.run(s, tmp_path / "local", backend="cpu")
     dask, _ = runner.run(s, tmp_path / "dask", backend="cpu", executor="dask", workers=2)
     same_results(local, dask)
