@@ -1,7 +1,8 @@
 """The CUDA-simulator comparisons run as separate processes (the simulator must be on
 before numba is imported; the PTX tests need it off). They are single-threaded and
 slow, so conftest starts every selected one as soon as collection ends, and they run
-beside the rest of the suite; a test's fixture then waits for its script's JSON."""
+beside the rest of the suite at the lowest priority; a test's fixture then waits for its
+script's JSON."""
 import json
 import os
 from pathlib import Path
@@ -18,8 +19,10 @@ def launch(script):
     if script not in _RUNS:
         env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
         out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")
+        # at the lowest priority: they take the cores the suite leaves idle (on the 2-core CI
+        # machine, at equal priority they slowed the suite's compiles and timed runs)
         proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / script)], env=env,
-                                stdout=out, stderr=err, text=True, cwd=ROOT)
+                                stdout=out, stderr=err, text=True, cwd=ROOT, preexec_fn=lambda: os.nice(19))
         _RUNS[script] = (proc, out, err)
     return _RUNS[script]
 
