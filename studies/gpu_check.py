@@ -2,7 +2,10 @@
 and the time loop's speed on each. Prints a table, writes JSON to the folder given
 (default: .). Per-kernel speed is `sph-verify bench --backend cuda`.
 
-    PYTHONPATH=. python3 -m studies.gpu_check OUTDIR
+    PYTHONPATH=. python3 -m studies.gpu_check OUTDIR [--seed-only] [--scenes]
+
+--scenes adds every scene under studies/scenes (each one's own terms: adaptive h, the
+switch, conductivity, pressure-energy), CUDA against the CPU, and stops after it.
 """
 import json
 import platform
@@ -27,6 +30,25 @@ def _runs(scene, backend, one_block, repeats=7):
         cuda.ONE_BLOCK_MAX = keep
 
 
+def _field_diffs(a, b):
+    """max |b - a| / max |a| per field: v is ~1e-12 in still gas, where an element-wise
+    relative difference says nothing."""
+    return {k: float(np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))) for k in ("pos", "vel", "rho", "e")}
+
+
+def compare_scenes():
+    """Every shipped scene on the CPU and on CUDA (the path the engine picks for it)."""
+    rows = {}
+    for name in scenes.names():
+        problem, method = scenes.method_for(name)
+        scene = scenes.build(problem, method, name)
+        cpu, gpu = engine.run(scene, backend="cpu"), engine.run(scene, backend="cuda")
+        rows[name] = {"steps": {"cpu": cpu["steps"], "cuda": gpu["steps"]},
+                      "max_diff_over_field_max": _field_diffs(cpu["state"], gpu["state"]),
+                      "device": gpu["device"]}
+    return rows
+
+
 def compare_seed():
     """CPU, CUDA one-block loop and CUDA launch per phase on sod-seed, both densities."""
     problem, method = scenes.method_for("sod-seed")
@@ -40,12 +62,10 @@ def compare_seed():
             runs[path], walls[path] = _runs(scene, backend, one_block)
         diff, scaled = {}, {}
         for path in ("cuda-block", "cuda-phases"):
-            diff[path], scaled[path] = {}, {}
-            for key in ("pos", "vel", "rho", "e"):
-                a, b = runs["cpu"]["state"][key], runs[path]["state"][key]
-                diff[path][key] = float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)))
-                # v is ~1e-12 in the still gas, where relative differences say nothing
-                scaled[path][key] = float(np.max(np.abs(a - b)) / np.max(np.abs(a)))
+            a, b = runs["cpu"]["state"], runs[path]["state"]
+            diff[path] = {k: float(np.max(np.abs(a[k] - b[k]) / np.maximum(np.abs(a[k]), 1e-300)))
+                          for k in ("pos", "vel", "rho", "e")}
+            scaled[path] = _field_diffs(a, b)
         sol, _ = particles.run_sph(problem, m, backend="cuda")
         rows[density] = {
             "max_rel_diff": diff, "max_diff_over_field_max": scaled, "steps": {p: runs[p]["steps"] for p in runs},
@@ -99,7 +119,12 @@ if __name__ == "__main__":
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     for density, r in result["seed"].items():
         print(density, "max |cuda - cpu| / max |cpu| per field:", json.dumps(r["max_diff_over_field_max"]))
-    if "--seed-only" in sys.argv:
+    if "--scenes" in sys.argv:
+        result["scenes"] = compare_scenes()
+        (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+        for name, r in result["scenes"].items():
+            print(f"{name}: steps {r['steps']}, max |cuda - cpu| / max |cpu|:", json.dumps(r["max_diff_over_field_max"]))
+    if "--seed-only" in sys.argv or "--scenes" in sys.argv:
         sys.exit(0)
     result["batched"] = batched_throughput()
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))

@@ -1,7 +1,7 @@
 """The most accurate SPH variant on classic Sod (scene sod-adaptive-switch) against the
 exact solution: its error at 360 particles (CI), at 720 and its order over four
-resolutions (slow). The issue's target at 720 is 1.5e-3 and a peer framework's best scheme gets
-1.7e-3; this variant reaches 1.56e-3, so the test holds what it does, not the target."""
+resolutions (slow). The issue's target at 720 is 1.5e-3 (a peer framework's best scheme gets
+1.7e-3); this variant reaches 1.4994e-3, 0.04% under it."""
 import numpy as np
 import pytest
 
@@ -17,12 +17,13 @@ def _l1(n):
 # measured on the CI-like 2-core machine; the runs are deterministic, the 5% margins
 # cover a different numba or libm
 def test_sod_360_error():
-    assert _l1(360) <= 3.27e-3  # 3.118e-3
+    assert _l1(360) <= 3.13e-3  # 2.985e-3
 
 
 @pytest.mark.slow
 def test_sod_720_error():
-    assert _l1(720) <= 1.64e-3  # 1.563e-3
+    # the target itself: deterministic runs, and a libm's last bits move L1 by ~1e-12
+    assert _l1(720) <= 1.5e-3  # 1.4994e-3
 
 
 @pytest.mark.slow
@@ -30,5 +31,5 @@ def test_sod_first_order_convergence():
     ns = np.array([360, 720, 1440, 2880])
     errs = np.array([_l1(int(n)) for n in ns])
     order = -np.polyfit(np.log(ns), np.log(errs), 1)[0]
-    # measured 0.99 (3.12e-3 ... 3.99e-4); first order is what a captured shock allows
+    # measured 0.99 (2.985e-3 ... 3.80e-4); first order is what a captured shock allows
     assert order >= 0.9, (errs, order)
