@@ -106,6 +106,6 @@ def test_pressure_energy_keeps_the_blip_under_one_percent(seed_runs):
 def test_adaptive_conductivity_scene_keeps_the_blip_under_one_percent():
     problem, method = scenes.method_for("sod-seed-adaptive-cond")
     sol, _ = particles.run_sph(problem, method, backend="cpu")
-    # measured 0.86% and 4.09e-3; the targets are 1% and 3e-3 (the peer: 7% and 6.0e-3)
+    # measured 0.69% and 2.902e-3: the targets, 1% and 3e-3 (the peer: 7% and 6.0e-3)
     assert norms.contact_pressure_blip(sol, problem) <= 0.01
-    assert norms.errors(sol, problem)["L1"]["rho"] <= 4.3e-3
+    assert norms.errors(sol, problem)["L1"]["rho"] <= 3.0e-3
