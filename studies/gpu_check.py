@@ -75,18 +75,21 @@ def compare_seed():
     return rows
 
 
-def speed_vs_error(particles_n=(400, 800, 1600, 3200, 6400, 12800), cells=(100, 200, 400, 800, 1600, 3200, 6400)):
-    """Classic Sod: L1(rho) against the time loop for SPH (summation, CUDA) and
-    MUSCL-Hancock (CUDA and CPU), each timed on its second run (the first compiles)."""
+def speed_vs_error(particles_n=(400, 800, 1600, 3200, 6400, 12800), best_n=(720, 1200, 2400),
+                   cells=(100, 200, 400, 800, 1600, 3200, 6400)):
+    """Classic Sod: L1(rho) against the time loop for SPH (summation with uniform h, and
+    the scene sod-adaptive-switch, both on CUDA) and MUSCL-Hancock (CUDA and CPU), each
+    timed on its second run (the first compiles)."""
     from studies import mesh, problems
     problem = problems.load("sod")
     rows = []
-    for n in particles_n:
-        _, method = scenes.method_for("sod", {"n": n})
-        for _ in range(2):
-            sol, _ = particles.run_sph(problem, method, backend="cuda")
-        rows.append({"solver": "sph-summation", "backend": "cuda", "resolution": n,
-                     "l1_rho": norms.errors(sol, problem)["L1"]["rho"], "wall_s": sol.attrs["wall_s"]})
+    for solver, scene_name, ns in (("sph-summation", "sod", particles_n), ("sph-adaptive-switch", "sod-adaptive-switch", best_n)):
+        for n in ns:
+            _, method = scenes.method_for(scene_name, {"n": n})
+            for _ in range(2):
+                sol, _ = particles.run_sph(problem, method, backend="cuda")
+            rows.append({"solver": solver, "backend": "cuda", "resolution": n,
+                         "l1_rho": norms.errors(sol, problem)["L1"]["rho"], "wall_s": sol.attrs["wall_s"]})
     for backend in ("cuda", "cpu"):
         for c in cells:
             for _ in range(2):
@@ -141,4 +144,4 @@ if __name__ == "__main__":
           f"{b['batch_s']:.4f} s, speedup {b['speedup']:.1f}x, max rel diff {b['max_rel_diff_rho']:.1e}")
     print("classic Sod, L1(rho) against time loop:")
     for r in result["speed_vs_error"]:
-        print(f"  {r['solver']:14s} {r['backend']:5s} {r['resolution']:6d}  L1 {r['l1_rho']:.3e}  {r['wall_s'] * 1e3:10.3f} ms")
+        print(f"  {r['solver']:20s} {r['backend']:5s} {r['resolution']:6d}  L1 {r['l1_rho']:.3e}  {r['wall_s'] * 1e3:10.3f} ms")
