@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from studies import runner, study
+from studies import matrix, runner, scenes, study
 from studies.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -38,6 +38,24 @@ def same_results(a, b):
             assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
         else:
             assert (a[v].values == b[v].values).all(), v
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "studies").glob("*.toml")), ids=lambda p: p.stem)
+def test_every_shipped_study_and_matrix_file_loads(path):
+    """Loading validates every case's method (or every variant against every problem)."""
+    if path.stem.startswith("hard_cases"):
+        m = matrix.load(path)
+        assert m["problems"] and m["methods"]
+    else:
+        assert len(list(study.cases(study.load(path)))) >= 2
+
+
+@pytest.mark.parametrize("name", scenes.names())
+def test_every_shipped_scene_builds(name):
+    problem, method = scenes.method_for(name)
+    scene = scenes.build(problem, method, name)
+    assert scene.pos.shape[1] == scene.m.size >= method["n"] // 2
+    assert np.all(scene.h > 0) and np.all(scene.e > 0)
 
 
 @pytest.mark.parametrize("name,resolutions", [("sod_seed", [800]), ("sod_convergence", [100, 200, 400])])
