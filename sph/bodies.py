@@ -191,17 +191,21 @@ def make_bodies(dim, kernel, terms, boundary):
             cap = 1.0 / (SUPPORT * grid_f[dim])
             for k in range(1, dim):
                 cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
-            rs, drs = 0.0, 0.0
+            rs, drs, ys, dys = 0.0, 0.0, 0.0, 0.0
+            converged = False
             for _ in range(H_ITERATIONS):
-                rs, drs, _, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
+                rs, drs, ys, dys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
                 target = m[i] * (eta / hi) ** dim
                 step = (rs - target) / (drs + dim * target / hi)
                 new = min(max(hi - step, 0.5 * hi), 2.0 * hi, cap)
-                done = abs(new - hi) <= H_TOLERANCE * hi
-                hi = new
-                if done:
+                if abs(new - hi) <= H_TOLERANCE * hi:
+                    # keep the h the sums were taken at: it solves the equation to the
+                    # tolerance, and one gather fewer per particle-step
+                    converged = True
                     break
-            rs, drs, ys, dys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
+                hi = new
+            if not converged:
+                rs, drs, ys, dys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
             h[i] = hi
             om = 1.0 + hi / (dim * rs) * drs
             omega[i] = hi * dys / (dim * rs * om) if pressure_energy else om
