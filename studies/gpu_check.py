@@ -31,9 +31,9 @@ def _runs(scene, backend, one_block, repeats=7):
 
 
 def _field_diffs(a, b):
-    """max |b - a| / max |a| per field: v is ~1e-12 in still gas, where an element-wise
-    relative difference says nothing."""
-    return {k: float(np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))) for k in ("pos", "vel", "rho", "e")}
+    """max |b - a| / max |a| per field (max |b - a| where a is all zero): v is ~1e-12 in
+    still gas, where an element-wise relative difference says nothing."""
+    return {k: float(np.max(np.abs(a[k] - b[k])) / (np.max(np.abs(a[k])) or 1.0)) for k in ("pos", "vel", "rho", "e")}
 
 
 def compare_scenes():
@@ -83,7 +83,8 @@ def speed_vs_error(particles_n=(400, 800, 1600, 3200, 6400, 12800), best_n=(720,
     from studies import mesh, problems
     problem = problems.load("sod")
     rows = []
-    for solver, scene_name, ns in (("sph-summation", "sod", particles_n), ("sph-adaptive-switch", "sod-adaptive-switch", best_n)):
+    sph_runs = (("sph-summation", "sod", particles_n), ("sph-adaptive-switch", "sod-adaptive-switch", best_n))
+    for solver, scene_name, ns in sph_runs:
         for n in ns:
             _, method = scenes.method_for(scene_name, {"n": n})
             for _ in range(2):

@@ -22,7 +22,8 @@ def test_sod_360_error():
 
 @pytest.mark.slow
 def test_sod_720_error():
-    # the target itself: deterministic runs, and a libm's last bits move L1 by ~1e-12
+    # the target itself, 0.04% above the measured value: the runs are deterministic, and moving
+    # every h by up to 1e-10 (the Newton tolerance) left L1 unchanged to 7 digits
     assert _l1(720) <= 1.5e-3  # 1.4994e-3
 
 
