@@ -136,15 +136,18 @@ def make_bodies(dim, kernel, terms, boundary):
         return -1
 
     @numba.njit(inline="always")
-    def gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i):
+    def density_sums(i, hi, lane, lanes, pos, m, h, e, cell_start, cell_count, grid_f, grid_i):
         """sum_j m_j W(r_ij, l) over the neighbours (wall images included), with l the
         pair length (h_i + h_j) / 2 for fixed h, and particle i's own trial length hi for
         adaptive h, where sum_j m_j dW/dh comes too (0 otherwise); with pressure-energy,
-        sum_j m_j e_j W and (adaptive h) sum_j m_j e_j dW/dh too (0 otherwise)."""
+        sum_j m_j e_j W and (adaptive h) sum_j m_j e_j dW/dh too (0 otherwise). Over
+        every lanes-th candidate from number `lane` on: a team of threads shares one
+        particle's candidates (lanes = 1: all of them, in order)."""
         rs = 0.0
         drs = 0.0
         ys = 0.0
         dys = 0.0
+        seen = 0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
@@ -154,7 +157,10 @@ def make_bodies(dim, kernel, terms, boundary):
                 if cell < 0:
                     continue
                 start = cell_start[cell]
-                for j in range(start, start + cell_count[cell]):
+                count = cell_count[cell]
+                first = start + (lane - seen) % lanes
+                seen += count
+                for j in range(first, start + count, lanes):
                     r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
                     length = hi if adaptive else 0.5 * (hi + h[j])
@@ -171,6 +177,35 @@ def make_bodies(dim, kernel, terms, boundary):
                                 dys += m[j] * e[j] * dwdh
         return rs, drs, ys, dys
 
+    @numba.njit(inline="always")
+    def h_cap(grid_f):
+        """The largest h whose support fits one cell: the search visits one cell each way."""
+        cap = 1.0 / (SUPPORT * grid_f[dim])
+        for k in range(1, dim):
+            cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
+        return cap
+
+    @numba.njit(inline="always")
+    def h_next(i, hi, rs, drs, m, cap, par):
+        """One Newton step on rho(h) = m_i (eta / h)^dim from h = hi, given the sums at hi;
+        returns the next h and whether hi already solves it to the tolerance."""
+        target = m[i] * (par[ETA] / hi) ** dim
+        step = (rs - target) / (drs + dim * target / hi)
+        new = min(max(hi - step, 0.5 * hi), 2.0 * hi, cap)
+        return new, abs(new - hi) <= H_TOLERANCE * hi
+
+    @numba.njit(inline="always")
+    def density_store(i, hi, rs, drs, ys, dys, h, rho, e, p, c, omega, par):
+        """Particle i's density, h, grad-h factor and EOS from its sums at h = hi."""
+        g = par[GAMMA]
+        if adaptive:
+            h[i] = hi
+            om = 1.0 + hi / (dim * rs) * drs
+            omega[i] = hi * dys / (dim * rs * om) if pressure_energy else om
+        rho[i] = rs
+        p[i] = (g - 1.0) * ys if pressure_energy else physics.pressure(rs, e[i], g)
+        c[i] = physics.sound_speed(rs, p[i], g)
+
     @numba.njit
     def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par):
         """Summation density, then the EOS. Fixed h: rho_i = sum_j m_j W(r_ij, h_ij) with
@@ -184,54 +219,25 @@ def make_bodies(dim, kernel, terms, boundary):
         one the forces need (Hopkins 2013: f_ij = 1 - A_i / e_j)."""
         if ctl[DONE] != 0.0 or kind[i] == FROZEN:
             return
-        g = par[GAMMA]
         hi = h[i]
+        rs, drs, ys, dys = density_sums(i, hi, 0, 1, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
         if adaptive:
-            eta = par[ETA]
-            cap = 1.0 / (SUPPORT * grid_f[dim])
-            for k in range(1, dim):
-                cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
-            rs, drs, ys, dys = 0.0, 0.0, 0.0, 0.0
-            converged = False
+            cap = h_cap(grid_f)
             for _ in range(H_ITERATIONS):
-                rs, drs, ys, dys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
-                target = m[i] * (eta / hi) ** dim
-                step = (rs - target) / (drs + dim * target / hi)
-                new = min(max(hi - step, 0.5 * hi), 2.0 * hi, cap)
-                if abs(new - hi) <= H_TOLERANCE * hi:
-                    # keep the h the sums were taken at: it solves the equation to the
-                    # tolerance, and one gather fewer per particle-step
-                    converged = True
+                new, converged = h_next(i, hi, rs, drs, m, cap, par)
+                if converged:  # keep the h the sums were taken at: one gather fewer
                     break
                 hi = new
-            if not converged:
-                rs, drs, ys, dys = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
-            h[i] = hi
-            om = 1.0 + hi / (dim * rs) * drs
-            omega[i] = hi * dys / (dim * rs * om) if pressure_energy else om
-            acc = rs
-        else:
-            acc, _, ys, _ = gather_density(i, hi, pos, m, h, e, cell_start, cell_count, grid_f, grid_i)
-        rho[i] = acc
-        p[i] = (g - 1.0) * ys if pressure_energy else physics.pressure(acc, e[i], g)
-        c[i] = physics.sound_speed(acc, p[i], g)
+                rs, drs, ys, dys = density_sums(i, hi, 0, 1, pos, m, h, e, cell_start, cell_count, grid_f,
+                                                grid_i)
+        density_store(i, hi, rs, drs, ys, dys, h, rho, e, p, c, omega, par)
 
-    @numba.njit
-    def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha, omega, par):
-        """Momentum and energy equations in Monaghan's symmetric form; where the scene
-        asks for them the continuity equation, density diffusion (Molteni & Colagrossi
-        2009, with the pair's h and mean sound speed), artificial conductivity and the
-        viscosity switch's rate (Morris & Monaghan 1997); the particle's step limit. With
-        adaptive h, the pressure terms take each particle's own kernel and grad-h factor
-        (Springel & Hernquist 2002; Price 2012) and the energy equation its
-        P_i / (omega_i rho_i^2) form; dissipation uses the mean of the two gradients.
-        With pressure-energy (Hopkins 2013; Saitoh & Makino 2013) the pressure
-        terms are (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) and, in the energy equation,
-        (gamma - 1)^2 e_i e_j / P_i, with P the smoothed pressure of the density pass;
-        with adaptive h each side takes its own kernel and its factor f_ij = 1 - A_i / e_j."""
-        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
-            return
+    @numba.njit(inline="always")
+    def force_sums(i, lane, lanes, pos, vel, m, h, rho, e, p, c, cell_start, cell_count, grid_f, grid_i,
+                   alpha_p, omega, par):
+        """Particle i's pair sums for `forces` over every lanes-th candidate from number
+        `lane` on (as in density_sums): acceleration, de/dt, the diffusion part of drho/dt,
+        sum m_j v_ij . grad W_ij, and the largest signal speed."""
         alpha, beta, eps, alpha_u, delta = par[ALPHA], par[BETA], par[EPS], par[ALPHA_U], par[DELTA]
         gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
@@ -246,6 +252,7 @@ def make_bodies(dim, kernel, terms, boundary):
         divi = 0.0  # sum m_j v_ij . grad W_ij = -rho_i div v_i
         ai = alpha_p[i] if switch else alpha
         vsig = 2.0 * ci
+        seen = 0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
@@ -255,7 +262,10 @@ def make_bodies(dim, kernel, terms, boundary):
                 if cell < 0:
                     continue
                 start = cell_start[cell]
-                for j in range(start, start + cell_count[cell]):
+                count = cell_count[cell]
+                first = start + (lane - seen) % lanes
+                seen += count
+                for j in range(first, start + count, lanes):
                     if j == i and mirror == 0:
                         continue
                     r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
@@ -309,6 +319,15 @@ def make_bodies(dim, kernel, terms, boundary):
                     if diffusion:
                         drhoi += delta * hij * (ci + c[j]) * m[j] / rho[j] * (rhoi - rho[j]) * f
                     vsig = max(vsig, physics.signal_velocity(ci, c[j], vr * inv_r))
+        return a0, a1, a2, dei, drhoi, divi, vsig
+
+    @numba.njit(inline="always")
+    def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, h, rho, c, acc, de, drho, dt_i, alpha_p, dalpha,
+                    par):
+        """Particle i's rates and step limit from its pair sums."""
+        hi, rhoi, ci = h[i], rho[i], c[i]
+        ai = alpha_p[i] if switch else par[ALPHA]
+        alpha = par[ALPHA]
         acc[0, i] = a0
         if dim > 1:
             acc[1, i] = a1
@@ -325,6 +344,26 @@ def make_bodies(dim, kernel, terms, boundary):
         if amag > 0.0:
             limit = min(limit, par[CFL_FORCE] * math.sqrt(hi / amag))
         dt_i[i] = limit
+
+    @numba.njit
+    def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
+               cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha, omega, par):
+        """Momentum and energy equations in Monaghan's symmetric form; where the scene
+        asks for them the continuity equation, density diffusion (Molteni & Colagrossi
+        2009, with the pair's h and mean sound speed), artificial conductivity and the
+        viscosity switch's rate (Morris & Monaghan 1997); the particle's step limit. With
+        adaptive h, the pressure terms take each particle's own kernel and grad-h factor
+        (Springel & Hernquist 2002; Price 2012) and the energy equation its
+        P_i / (omega_i rho_i^2) form; dissipation uses the mean of the two gradients.
+        With pressure-energy (Hopkins 2013; Saitoh & Makino 2013) the pressure
+        terms are (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) and, in the energy equation,
+        (gamma - 1)^2 e_i e_j / P_i, with P the smoothed pressure of the density pass;
+        with adaptive h each side takes its own kernel and its factor f_ij = 1 - A_i / e_j."""
+        if ctl[DONE] != 0.0 or kind[i] == FROZEN:
+            return
+        a0, a1, a2, dei, drhoi, divi, vsig = force_sums(i, 0, 1, pos, vel, m, h, rho, e, p, c, cell_start,
+                                                        cell_count, grid_f, grid_i, alpha_p, omega, par)
+        force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, h, rho, c, acc, de, drho, dt_i, alpha_p, dalpha, par)
 
     @numba.njit
     def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
@@ -420,4 +459,6 @@ def make_bodies(dim, kernel, terms, boundary):
         ctl[DT] = dt
 
     return {"cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
-            "correct": correct, "finish": finish, "continuity": continuity}
+            "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
+            "density_sums": density_sums, "h_cap": h_cap, "h_next": h_next, "density_store": density_store,
+            "force_sums": force_sums, "force_store": force_store}
