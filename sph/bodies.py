@@ -460,5 +460,6 @@ def make_bodies(dim, kernel, terms, boundary):
 
     return {"cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
+            "dim": dim, "pressure_energy": pressure_energy, "diffusion": diffusion, "divergence": divergence,
             "density_sums": density_sums, "h_cap": h_cap, "h_next": h_next, "density_store": density_store,
             "force_sums": force_sums, "force_store": force_store}

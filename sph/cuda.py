@@ -13,12 +13,18 @@ if not hasattr(np, "row_stack"):  # numba-cuda 0.30 registers an overload for it
     np.row_stack = np.vstack      # kernel compile; numpy 2.5 (the GPU machine's) removed it
 from numba import config, cuda  # noqa: E402
 
-from sph.bodies import DONE, DT_MIN, FROZEN, PERMUTED, STATE
+from sph.bodies import DONE, DT_MIN, FROZEN, H_ITERATIONS, PERMUTED, STATE
 
 THREADS = 128
 SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
-# scenes up to this many particles run their whole time loop in one block (k_block_loop)
+# scenes up to this many particles run their whole time loop in one launch: by default
+# over many blocks in a cooperative grid (k_grid_loop), a team of TEAM threads sharing
+# each particle's neighbour candidates; "block" is the one-block loop (k_block_loop),
+# one thread per particle on one SM, where sod-seed's step was the serial latency of
+# one particle's ~40 pairs (0.25 ms/step, H100)
 ONE_BLOCK_MAX = 4096
+SMALL_SCENE_LOOP = "grid"
+TEAM = 4 if config.ENABLE_CUDASIM else 32
 # from this many cells on, the launch-per-phase step scans the counts in tiles of
 # SCAN_TILE cells over many blocks: in one block, each of the 1024 threads sums ncell /
 # 1024 cells in series, 2.35 ms of a 23.7 ms step at 1e7 particles (8e5 cells, H100)
@@ -260,6 +266,29 @@ def _block_min(value):
     return out
 
 
+@cuda.jit(device=True)
+def _team_combine(buf, t, lane, columns, max_column):
+    """Combine buf[t, :columns] over each team of TEAM consecutive threads of the block:
+    sums, and the maximum in column max_column (-1: none), by a fixed tree so that the
+    result does not depend on scheduling; returns the team's totals to every lane.
+    Every thread of the block must call it."""
+    cuda.syncthreads()
+    width = TEAM // 2
+    while width > 0:
+        if lane < width:
+            for k in range(columns):
+                if k == max_column:
+                    buf[t, k] = max(buf[t, k], buf[t + width, k])
+                else:
+                    buf[t, k] += buf[t + width, k]
+        cuda.syncthreads()
+        width //= 2
+    lead = t - lane
+    out = (buf[lead, 0], buf[lead, 1], buf[lead, 2])
+    cuda.syncthreads()  # before the buffer is written again
+    return out
+
+
 @cuda.jit
 def _reduce_dt(dt_i, kind, ctl):
     """Block minimum of the fluid particles' step limits, then one atomic min per block."""
@@ -334,6 +363,120 @@ def _build(bodies):
             finish(ctl, fail)
 
     continuity = bodies["continuity"]
+    adaptive = bodies["adaptive"]
+    # the team sums go through a 3-column buffer: how many passes each needs
+    density_passes = 2 if adaptive and bodies["pressure_energy"] else 1
+    force_passes = 3 if bodies["divergence"] else 2 if bodies["dim"] > 1 or bodies["diffusion"] else 1
+    density_sums = _device(bodies["density_sums"])
+    h_cap = _device(bodies["h_cap"])
+    h_next = _device(bodies["h_next"])
+    density_store = _device(bodies["density_store"])
+    force_sums = _device(bodies["force_sums"])
+    force_store = _device(bodies["force_store"])
+
+    @cuda.jit(device=True)
+    def team_density_sums(busy, i, hi, lane, t, buf, pos, m, h, e, cell_start, cell_count, grid_f, grid_i):
+        rs, drs, ys, dys = 0.0, 0.0, 0.0, 0.0
+        if busy:
+            rs, drs, ys, dys = density_sums(i, hi, lane, TEAM, pos, m, h, e, cell_start, cell_count, grid_f,
+                                            grid_i)
+        buf[t, 0], buf[t, 1], buf[t, 2] = rs, drs, ys
+        rs, drs, ys = _team_combine(buf, t, lane, 3, -1)
+        if density_passes > 1:
+            buf[t, 0] = dys
+            dys, _, _ = _team_combine(buf, t, lane, 1, -1)
+        return rs, drs, ys, dys
+
+    @cuda.jit(device=True)
+    def team_density(i, lane, t, buf, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i,
+                     omega, par):
+        """`density` for particle i by its team: the same Newton iteration, each pass over
+        the neighbours shared by the lanes; lane 0 stores. Every thread of the block must
+        call it (i >= n: a lane with nothing to do)."""
+        active = i < m.size and kind[min(i, m.size - 1)] != FROZEN
+        hi = h[i] if active else 1.0
+        rs, drs, ys, dys = team_density_sums(active, i, hi, lane, t, buf, pos, m, h, e, cell_start, cell_count,
+                                             grid_f, grid_i)
+        if adaptive:
+            cap = h_cap(grid_f)
+            busy = active
+            for _ in range(H_ITERATIONS):
+                if busy:
+                    new, converged = h_next(i, hi, rs, drs, m, cap, par)
+                    if converged:
+                        busy = False
+                    else:
+                        hi = new
+                if cuda.syncthreads_or(1 if busy else 0) == 0:
+                    break
+                s0, s1, s2, s3 = team_density_sums(busy, i, hi, lane, t, buf, pos, m, h, e, cell_start,
+                                                   cell_count, grid_f, grid_i)
+                if busy:
+                    rs, drs, ys, dys = s0, s1, s2, s3
+        if active and lane == 0:
+            density_store(i, hi, rs, drs, ys, dys, h, rho, e, p, c, omega, par)
+
+    @cuda.jit(device=True)
+    def team_forces(i, lane, t, buf, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i, cell_start,
+                    cell_count, grid_f, grid_i, alpha, dalpha, omega, par):
+        """`forces` for particle i by its team; returns its step limit to lane 0 (inf to
+        the others). Every thread of the block must call it."""
+        active = i < m.size and kind[min(i, m.size - 1)] != FROZEN
+        a0, a1, a2, dei, drhoi, divi, vsig = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        if active:
+            a0, a1, a2, dei, drhoi, divi, vsig = force_sums(i, lane, TEAM, pos, vel, m, h, rho, e, p, c,
+                                                            cell_start, cell_count, grid_f, grid_i, alpha,
+                                                            omega, par)
+        buf[t, 0], buf[t, 1], buf[t, 2] = a0, dei, vsig
+        a0, dei, vsig = _team_combine(buf, t, lane, 3, 2)
+        if force_passes > 1:
+            buf[t, 0], buf[t, 1], buf[t, 2] = a1, a2, drhoi
+            a1, a2, drhoi = _team_combine(buf, t, lane, 3, -1)
+        if force_passes > 2:
+            buf[t, 0] = divi
+            divi, _, _ = _team_combine(buf, t, lane, 1, -1)
+        if active and lane == 0:
+            force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, h, rho, c, acc, de, drho, dt_i, alpha, dalpha,
+                        par)
+            return dt_i[i]
+        return math.inf
+
+    @cuda.jit(device=True)
+    def block_sort(t, nt, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                   kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                   dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                   de_old2, drho_old2, kind2, alpha2, dalpha_old2):
+        """One block's first phases of a step: advance and cell keys for every particle,
+        the stable sort by cell, and the permutation of the carried arrays."""
+        n, ncell = pid.size, cell_count.size
+        for i in range(t, n, nt):
+            advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                    alpha, dalpha, dalpha_old, par)
+            keys[i] = cell_of(i, pos, grid_f, grid_i)
+        for cell in range(t, ncell, nt):
+            cell_count[cell] = 0
+        cuda.syncthreads()
+        for i in range(t, n, nt):
+            cuda.atomic.add(cell_count, keys[i], 1)
+        cuda.syncthreads()
+        _block_scan(cell_count, cell_start, cursor)
+        cuda.syncthreads()
+        for i in range(t, n, nt):
+            order[cuda.atomic.add(cursor, keys[i], 1)] = i
+        cuda.syncthreads()
+        for cell in range(t, ncell, nt):
+            _order_cell(order, cell_start, cell_count, cell)
+        cuda.syncthreads()
+        for k in range(t, n, nt):
+            _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                        alpha, dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                        drho_old2, kind2, alpha2, dalpha_old2)
+        cuda.syncthreads()
+        for k in range(t, n, nt):
+            _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha,
+                       dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
+                       drho_old2, kind2, alpha2, dalpha_old2)
+        cuda.syncthreads()
 
     @cuda.jit(device=True)
     def block_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
@@ -344,38 +487,13 @@ def _build(bodies):
         stable sort as the launch-per-phase step, with block barriers between phases
         instead of launches, so `steps` steps cost one launch."""
         t, nt, n = cuda.threadIdx.x, cuda.blockDim.x, pid.size
-        ncell = cell_count.size
         for _ in range(steps):
             if ctl[DONE] != 0.0:
                 break
-            for i in range(t, n, nt):
-                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                        alpha, dalpha, dalpha_old, par)
-                keys[i] = cell_of(i, pos, grid_f, grid_i)
-            for cell in range(t, ncell, nt):
-                cell_count[cell] = 0
-            cuda.syncthreads()
-            for i in range(t, n, nt):
-                cuda.atomic.add(cell_count, keys[i], 1)
-            cuda.syncthreads()
-            _block_scan(cell_count, cell_start, cursor)
-            cuda.syncthreads()
-            for i in range(t, n, nt):
-                order[cuda.atomic.add(cursor, keys[i], 1)] = i
-            cuda.syncthreads()
-            for cell in range(t, ncell, nt):
-                _order_cell(order, cell_start, cell_count, cell)
-            cuda.syncthreads()
-            for k in range(t, n, nt):
-                _gather_one(k, order, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                            alpha, dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
-                            drho_old2, kind2, alpha2, dalpha_old2)
-            cuda.syncthreads()
-            for k in range(t, n, nt):
-                _copy_back(k, pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind, alpha,
-                           dalpha_old, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2, de_old2,
-                           drho_old2, kind2, alpha2, dalpha_old2)
-            cuda.syncthreads()
+            block_sort(t, nt, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                       kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                       dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                       de_old2, drho_old2, kind2, alpha2, dalpha_old2)
             if not continuity:
                 for i in range(t, n, nt):
                     density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega,
@@ -410,6 +528,61 @@ def _build(bodies):
                    drho_old2, kind2, alpha2, dalpha_old2)
 
     @cuda.jit(**ONE_BLOCK_JIT)
+    def k_grid_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
+                    kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
+                    dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
+                    de_old2, drho_old2, kind2, alpha2, dalpha_old2):
+        """The whole time loop of one scene in one cooperative launch over many blocks:
+        block 0 advances and sorts (as in the one-block loop), then every block takes
+        its share of the particles, a team of TEAM threads per particle, for density and
+        forces; one thread per particle corrects. Four grid barriers a step (three with
+        continuity density); a step's `finish` runs at the start of the next."""
+        grid = cuda.cg.this_grid()
+        t, nt, b, n = cuda.threadIdx.x, cuda.blockDim.x, cuda.blockIdx.x, pid.size
+        buf = cuda.shared.array((SCAN_THREADS, 3), dtype=np.float64)
+        teams = nt // TEAM
+        slot, lane = b * teams + t // TEAM, t % TEAM
+        per_round = cuda.gridDim.x * teams
+        for step in range(steps):
+            if b == 0:
+                if step > 0 and t == 0:
+                    finish(ctl, fail)
+                cuda.syncthreads()
+                if ctl[DONE] == 0.0:
+                    block_sort(t, nt, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho,
+                               drho_old, kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail,
+                               alpha, dalpha, dalpha_old, omega, par, order, cursor, pid2, pos2, vel2,
+                               acc_old2, m2, h2, rho2, e2, p2, c2, de_old2, drho_old2, kind2, alpha2,
+                               dalpha_old2)
+                    if t == 0:
+                        ctl[DT_MIN] = math.inf
+            grid.sync()
+            if ctl[DONE] != 0.0:
+                break
+            if not continuity:
+                for base in range(0, n, per_round):
+                    team_density(base + slot, lane, t, buf, pos, m, h, rho, e, p, c, kind, cell_start,
+                                 cell_count, grid_f, grid_i, omega, par)
+                grid.sync()
+            mine = math.inf
+            for base in range(0, n, per_round):
+                mine = min(mine, team_forces(base + slot, lane, t, buf, pos, vel, m, h, rho, e, p, c, kind,
+                                             acc, de, drho, dt_i, cell_start, cell_count, grid_f, grid_i,
+                                             alpha, dalpha, omega, par))
+            least = _block_min(mine)
+            if t == 0:
+                cuda.atomic.min(ctl, DT_MIN, least)
+            grid.sync()
+            for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+                code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
+                               kind, ctl, alpha, dalpha, dalpha_old, par)
+                if code != 0:
+                    cuda.atomic.min(fail, 0, code)
+            grid.sync()
+        if b == 0 and t == 0:  # the last step's; a no-op where the run had ended
+            finish(ctl, fail)
+
+    @cuda.jit(**ONE_BLOCK_JIT)
     def k_batch_loop(steps, offsets, cell_offsets, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old,
                      drho, drho_old, kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha,
                      dalpha, dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2,
@@ -430,7 +603,7 @@ def _build(bodies):
                    acc_old2[:, lo:hi], m2[lo:hi], h2[lo:hi], rho2[lo:hi], e2[lo:hi], p2[lo:hi], c2[lo:hi],
                    de_old2[lo:hi], drho_old2[lo:hi], kind2[lo:hi], alpha2[lo:hi], dalpha_old2[lo:hi])
 
-    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish, k_block_loop, k_batch_loop
+    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish, k_block_loop, k_grid_loop, k_batch_loop
 
 
 class CudaBackend:
@@ -442,9 +615,15 @@ class CudaBackend:
         if "cuda" not in bodies:  # compiled once per scene specification, reused by later runs
             bodies["cuda"] = _build(bodies)
         (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
-         self.k_finish, self.k_block_loop, _) = bodies["cuda"]
-        self.one_block = n <= ONE_BLOCK_MAX
+         self.k_finish, self.k_block_loop, self.k_grid_loop, _) = bodies["cuda"]
+        # "grid", "block" (time loop in one launch) or "phases" (launch per phase)
+        self.loop = SMALL_SCENE_LOOP if n <= ONE_BLOCK_MAX else "phases"
         dev = cuda.get_current_device()
+        # a cooperative grid must be co-resident: one block of SCAN_THREADS per SM (the
+        # launch bounds allow 64 registers a thread, a full register file); the simulator
+        # runs grid barriers in one block only
+        sms = 1 if config.ENABLE_CUDASIM else dev.MULTIPROCESSOR_COUNT
+        self.grid_blocks = min(_blocks(n, SCAN_THREADS // TEAM), sms)
         name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name
         name = name.decode() if isinstance(name, bytes) else str(name)
         cc = dev.compute_capability
@@ -522,10 +701,11 @@ class CudaBackend:
         self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
 
     def run_steps(self, steps):
-        if self.one_block:
+        if self.loop != "phases":
             s = self.s
-            self.k_block_loop[1, SCAN_THREADS](steps, *[s[k] for k in STATE], self.order, self.cursor,
-                                               *[self.spare[k] for k in PERMUTED])
+            kernel, blocks = (self.k_grid_loop, self.grid_blocks) if self.loop == "grid" else (self.k_block_loop, 1)
+            kernel[blocks, SCAN_THREADS](steps, *[s[k] for k in STATE], self.order, self.cursor,
+                                         *[self.spare[k] for k in PERMUTED])
             return
         _, step = self._phases()
         for _ in range(steps):

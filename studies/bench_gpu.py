@@ -69,11 +69,13 @@ def step_split(n, steps=20, repeats=7, warmup=5, precision="float64"):
     be = CudaBackend(engine.compiled_bodies(scene), scene.n)
     be.load(host)
     be.init()
-    one_block = np.nan
-    if be.one_block:
-        be.run_steps(warmup)
-        one_block = statistics.median(be.time_steps(steps) / steps for _ in range(repeats))
-    be.one_block = False
+    whole_loop = {"block": np.nan, "grid": np.nan}  # the time loop in one launch, where it fits
+    if be.loop != "phases":
+        for loop in whole_loop:
+            be.loop = loop
+            be.run_steps(warmup)
+            whole_loop[loop] = statistics.median(be.time_steps(steps) / steps for _ in range(repeats))
+    be.loop = "phases"
     be.run_steps(warmup)
     be.synchronize()
     whole = [be.time_steps(steps) / steps for _ in range(repeats)]
@@ -83,7 +85,7 @@ def step_split(n, steps=20, repeats=7, warmup=5, precision="float64"):
         raise RuntimeError(f"n = {n}: the timed run stopped (fail code {fail[0]}); its times are void")
     return {"particles": scene.n, "ms_per_step": statistics.median(whole),
             "ms_per_step_min": min(whole), "ms_per_step_max": max(whole),
-            "ms_per_step_one_block": one_block,
+            "ms_per_step_one_block": whole_loop["block"], "ms_per_step_grid_loop": whole_loop["grid"],
             "phase_ms": {k: statistics.median(v) for k, v in split.items()},
             "device": be.device}
 
@@ -118,6 +120,7 @@ def _table(rows, precision, bandwidth):
          "ms_per_step_min": ("size", np.array([r["ms_per_step_min"] for r in rows])),
          "ms_per_step_max": ("size", np.array([r["ms_per_step_max"] for r in rows])),
          "ms_per_step_one_block": ("size", np.array([r["ms_per_step_one_block"] for r in rows])),
+         "ms_per_step_grid_loop": ("size", np.array([r["ms_per_step_grid_loop"] for r in rows])),
          "particle_steps_per_s": ("size", sizes / (ms * 1e-3)),
          "phase_ms": (("size", "phase"), phase_ms),
          "phase_bytes_per_particle": ("phase", per_particle),
@@ -145,7 +148,8 @@ def _print_one(ds):
         print(f"{n:9d} {float(r.ms_per_step):9.4f} {float(r.ms_per_step_min):6.4f}-{float(r.ms_per_step_max):6.4f} "
               f"{float(r.particle_steps_per_s):10.3e} {float(r.floor_ms):9.4f} {float(r.fraction_of_floor):8.1%}  "
               + " ".join(f"{float(v):8.4f}" for v in r.phase_ms.values))
-    for n, v in zip(ds["size"].values, ds.ms_per_step_one_block.values):
-        if np.isfinite(v):
-            print(f"N = {n}: one-block time loop {v:.4f} ms/step")
+    for n, block, grid in zip(ds["size"].values, ds.ms_per_step_one_block.values, ds.ms_per_step_grid_loop.values):
+        if np.isfinite(block):
+            print(f"N = {n}: time loop in one launch: one block {block:.4f} ms/step, cooperative grid "
+                  f"{grid:.4f} ms/step")
     print(f"{'B/particle':>9s} " + " " * 55 + " ".join(f"{int(b):8d}" for b in ds.phase_bytes_per_particle.values))

@@ -19,15 +19,18 @@ from sph import engine
 from studies import norms, particles, scenes
 
 
-def _runs(scene, backend, one_block, repeats=7):
+def _runs(scene, backend, loop, repeats=7):
+    """One run and the time loops of `repeats` more, with small scenes' loop forced to
+    `loop` ("grid", "block", or "phases": launch per phase)."""
     from sph import cuda
-    keep = cuda.ONE_BLOCK_MAX
-    cuda.ONE_BLOCK_MAX = cuda.ONE_BLOCK_MAX if one_block else 0
+    keep = cuda.SMALL_SCENE_LOOP, cuda.ONE_BLOCK_MAX
+    cuda.SMALL_SCENE_LOOP = loop if loop != "phases" else cuda.SMALL_SCENE_LOOP
+    cuda.ONE_BLOCK_MAX = 0 if loop == "phases" else cuda.ONE_BLOCK_MAX
     try:
         first = engine.run(scene, backend=backend)
         return first, [engine.run(scene, backend=backend)["wall_s"] for _ in range(repeats)]
     finally:
-        cuda.ONE_BLOCK_MAX = keep
+        cuda.SMALL_SCENE_LOOP, cuda.ONE_BLOCK_MAX = keep
 
 
 def _field_diffs(a, b):
@@ -50,18 +53,20 @@ def compare_scenes():
 
 
 def compare_seed():
-    """CPU, CUDA one-block loop and CUDA launch per phase on sod-seed, both densities."""
+    """CPU, the CUDA cooperative-grid and one-block loops and CUDA launch per phase on
+    sod-seed, both densities."""
     problem, method = scenes.method_for("sod-seed")
     rows = {}
     for density in ("summation", "continuity"):
         m = scenes.with_density(method, density)
         scene = scenes.build(problem, m)
-        paths = {"cpu": ("cpu", True), "cuda-block": ("cuda", True), "cuda-phases": ("cuda", False)}
+        paths = {"cpu": ("cpu", "grid"), "cuda-grid": ("cuda", "grid"), "cuda-block": ("cuda", "block"),
+                 "cuda-phases": ("cuda", "phases")}
         runs, walls = {}, {}
-        for path, (backend, one_block) in paths.items():
-            runs[path], walls[path] = _runs(scene, backend, one_block)
+        for path, (backend, loop) in paths.items():
+            runs[path], walls[path] = _runs(scene, backend, loop)
         diff, scaled = {}, {}
-        for path in ("cuda-block", "cuda-phases"):
+        for path in ("cuda-grid", "cuda-block", "cuda-phases"):
             a, b = runs["cpu"]["state"], runs[path]["state"]
             diff[path] = {k: float(np.max(np.abs(a[k] - b[k]) / np.maximum(np.abs(a[k]), 1e-300)))
                           for k in ("pos", "vel", "rho", "e")}
@@ -71,7 +76,7 @@ def compare_seed():
             "max_rel_diff": diff, "max_diff_over_field_max": scaled, "steps": {p: runs[p]["steps"] for p in runs},
             "wall_median_s": {p: statistics.median(v) for p, v in walls.items()},
             "wall_all_s": walls, "compile_s": {p: runs[p]["compile_s"] for p in runs},
-            "l1_rho_cuda": norms.errors(sol, problem)["L1"]["rho"], "device": runs["cuda-block"]["device"]}
+            "l1_rho_cuda": norms.errors(sol, problem)["L1"]["rho"], "device": runs["cuda-grid"]["device"]}
     return rows
 
 
@@ -101,8 +106,8 @@ def speed_vs_error(particles_n=(400, 800, 1600, 3200, 6400, 12800), best_n=(720,
 
 
 def batched_throughput(cases=32):
-    """Seed-sized Sod scenes (600 to 1000 particles) to t = 0.2: one after another in
-    the one-block loop, against all together in one batch; cases per second of each,
+    """Seed-sized Sod scenes (600 to 1000 particles) to t = 0.2: one after another (the
+    engine's path for one scene), against all together in one batch (a block each); cases per second of each,
     and the largest difference of the batched results from the lone ones."""
     from sph import batch
     built = [scenes.build(*scenes.method_for("sod", {"n": int(n)})) for n in np.linspace(600, 1000, cases)]

@@ -26,10 +26,13 @@ CASES = {
     "sod-float32": ("sod", {"n": 100, "precision": "float32"}, "summation", 10),
 }
 
-# the one-block loop runs 64 simulated threads with barriers, so it takes the small cases
-BOTH = ("cuda-phases", "cuda-block")
-PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": BOTH, "walls-summation": BOTH,
-         "sod-every-term": BOTH, "sod-float32": ("cuda-phases",)}
+# the time loops in one launch run 64 simulated threads with barriers, so they take the
+# small cases; the one-block loop's orchestration is the batch kernel's too
+# (test_batch_simulator), so one case here
+GRID = ("cuda-phases", "cuda-grid")
+PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
+         "walls-summation": ("cuda-phases", "cuda-block", "cuda-grid"), "sod-every-term": GRID,
+         "sod-float32": ("cuda-phases",)}
 
 
 def compare(name):
@@ -44,7 +47,7 @@ def compare(name):
             be = CpuBackend(bodies, scene.n, engine.STATE)
         else:
             be = CudaBackend(bodies, scene.n)
-            be.one_block = key == "cuda-block"
+            be.loop = {"cuda-block": "block", "cuda-grid": "grid"}.get(key, "phases")
         be.load(host)
         if key == "cuda-tiled":  # the tiled scan of large grids, on this small one
             be.tiled = True
@@ -57,8 +60,14 @@ def compare(name):
         a, b = a.astype(np.float64), b.astype(np.float64)
         return float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)))
 
+    def scaled(a, b):  # relative to the field's largest value: v is ~1e-17 in still gas
+        a, b = a.astype(np.float64), b.astype(np.float64)
+        return float(np.max(np.abs(a - b)) / (np.max(np.abs(a)) or 1.0))
+
     diff = {path: {k: rel(out["cpu"][k], out[path][k]) for k in ("pos", "vel", "rho", "e", "p")}
             for path in PATHS[name]}
+    for path in PATHS[name]:
+        diff[path]["scaled"] = {k: scaled(out["cpu"][k], out[path][k]) for k in ("pos", "vel", "rho", "e", "p")}
     diff["steps"] = {k: out[k]["steps"] for k in ("cpu",) + PATHS[name]}
     diff["n"] = scene.n
     if "cuda-tiled" in PATHS[name]:

@@ -1,6 +1,6 @@
-"""CPU and CUDA backends (launch per phase, and the one-block time loop) agree to 1e-12
-in every field, with the CUDA kernels run by
-numba's simulator in a separate process (the simulator must be enabled before numba is
+"""CPU and CUDA backends (launch per phase, the one-block and the cooperative-grid time
+loops) agree to 1e-12 in every field, with the CUDA kernels run by numba's simulator in
+a separate process (the simulator must be enabled before numba is
 imported, and the PTX tests need it off)."""
 
 import pytest
@@ -15,15 +15,25 @@ def differences():
     return simulated.result(SIM_SCRIPT)
 
 
-CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases")] + [
+CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
+         ("walls-summation", "cuda-block")] + [
     (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term")
-    for p in ("cuda-phases", "cuda-block")]
+    for p in ("cuda-phases", "cuda-grid")]
 
 
 @pytest.mark.parametrize("case,path", CASES)
 def test_cpu_and_simulated_cuda_agree(differences, case, path):
     diff = differences[case]
     assert diff["steps"]["cpu"] == diff["steps"][path] > 0
+    if path == "cuda-grid":
+        # a team of threads sums each particle's pairs in another order than the CPU's one
+        # thread: round-off differences, element-wise where the field is far from zero,
+        # against the field's largest value where it is not (v in still gas)
+        for field in ("pos", "vel", "rho", "e", "p"):
+            assert diff[path]["scaled"][field] <= 1e-12, (case, path, field, diff[path]["scaled"][field])
+        for field in ("rho", "e", "p"):
+            assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])
+        return
     for field in ("pos", "vel", "rho", "e", "p"):
         assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])
 

@@ -56,12 +56,15 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
         ptx = _ptx(kernels[name], names, host)
         if name in ("k_density", "k_forces"):  # no function call per pair (h ** 1.0 once was libdevice's pow)
             assert not re.search(r"^\s*call", ptx, re.M), name
-    # the one-block loop: steps, the state, order and cursor, the spares
+    # the one-block and cooperative-grid loops: steps, the state, order and cursor, the spares
     loop_types = ((typeof(1),) + tuple(typeof(host[k]) for k in sph_cuda.STATE)
                   + (typeof(host["keys"]), typeof(host["cell_start"]))
                   + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
-    ptx, _ = cuda.compile_ptx(built[-2].py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
-    assert ".maxntid 1024" in ptx and "bar.sync" in ptx
+    block, grid = built[-3], built[-2]
+    ptx, _ = cuda.compile_ptx(block.py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
+    assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "cudaCGSynchronize" not in ptx
+    ptx, _ = cuda.compile_ptx(grid.py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
+    assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "call.uni" in ptx and "cudaCGSynchronize" in ptx
     # the batch loop: the same with offsets first and the per-case arrays stacked
     stacked = {k: np.stack([host[k]] * 2) for k in batch.PER_CASE}
     batch_types = ((typeof(1), typeof(host["keys"]), typeof(host["keys"]))
