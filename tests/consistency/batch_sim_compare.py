@@ -1,9 +1,9 @@
 """Batched scenes against the same scenes run alone through engine.run, on the CUDA
 backend under numba's simulator (NUMBA_ENABLE_CUDASIM=1 set before numba is imported)
-(one-block and cooperative-grid loops) and on the CPU: largest relative differences per
-field and the step counts, as JSON.
-Used by test_batch_simulator. The three cases differ in size, so in cells and steps, and
-in viscosity: each reads its own parameters."""
+(the one-block loop, which the batch kernel runs for each case) and on the CPU: largest
+relative differences per field and the step counts, as JSON. Used by
+test_batch_simulator. The three cases differ in size, so in cells and steps, and in
+viscosity: each reads its own parameters."""
 import json
 
 import numpy as np
@@ -24,22 +24,16 @@ def main():
         s.t_end = 0.02
     together = batch.run_batch(built, check_every=4)
     out = {}
+    cuda.SMALL_SCENE_LOOP = "block"  # what the batch kernel runs for each case (the grid loop: sim_compare)
     for n, s, got in zip(SIZES, built, together):
-        cuda.SMALL_SCENE_LOOP = "block"  # what the batch kernel runs for each case
         alone = engine.run(s, backend="cuda", check_every=4)
-        cuda.SMALL_SCENE_LOOP = "grid"
-        grid = engine.run(s, backend="cuda", check_every=4)
         cpu = engine.run(s, backend="cpu", check_every=4)
-        out[n] = {"steps": [cpu["steps"], alone["steps"], got["steps"], grid["steps"]],
-                  "batch_size": got["batch_size"],
-                  # element-wise: the batch and the lone one-block loop sum in the same order
-                  "batch_vs_alone": max(float(np.max(np.abs(alone["state"][k] - got["state"][k])
-                                                     / np.maximum(np.abs(alone["state"][k]), 1e-300)))
-                                        for k in ("pos", "vel", "rho", "e")),
-                  # against each field's largest value: the grid loop's teams sum in another order
-                  "cuda_vs_cpu": max(float(np.max(np.abs(cpu["state"][k] - grid["state"][k]))
-                                           / np.max(np.abs(cpu["state"][k])))
-                                     for k in ("pos", "vel", "rho", "e"))}
+        out[n] = {"steps": [cpu["steps"], alone["steps"], got["steps"]], "batch_size": got["batch_size"]}
+        for label, ref in (("batch_vs_alone", alone), ("cuda_vs_cpu", cpu)):
+            other = got if label == "batch_vs_alone" else alone
+            out[n][label] = max(float(np.max(np.abs(ref["state"][k] - other["state"][k])
+                                             / np.maximum(np.abs(ref["state"][k]), 1e-300)))
+                                for k in ("pos", "vel", "rho", "e"))
     print(json.dumps(out))
 
 

@@ -26,13 +26,11 @@ CASES = {
     "sod-float32": ("sod", {"n": 100, "precision": "float32"}, "summation", 10),
 }
 
-# the time loops in one launch run 64 simulated threads with barriers, so they take the
-# small cases; the one-block loop's orchestration is the batch kernel's too
-# (test_batch_simulator), so one case here
+# the cooperative-grid loop runs 64 simulated threads with barriers, so it takes the
+# small cases (the one-block loop: test_batch_simulator)
 GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
-         "walls-summation": ("cuda-phases", "cuda-block", "cuda-grid"), "sod-every-term": GRID,
-         "sod-float32": ("cuda-phases",)}
+         "walls-summation": GRID, "sod-every-term": GRID, "sod-float32": ("cuda-phases",)}
 
 
 def compare(name):

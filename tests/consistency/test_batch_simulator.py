@@ -1,7 +1,6 @@
 """Batched sweeps: three Sod scenes of different sizes advanced together in the batch
 kernel give the same numbers (1e-12) and step counts as each run alone in the one-block
-loop, and the CUDA time loop (engine.run, the cooperative grid) agrees with the CPU's;
-under numba's simulator, in a separate process."""
+loop, and that loop agrees with the CPU; under numba's simulator, in a separate process."""
 
 import pytest
 import simulated
@@ -23,7 +22,7 @@ def test_batched_cases_match_lone_runs(result):
     assert len(set(steps)) == 3  # each case kept its own time step
     for n, r in result.items():
         assert r["batch_size"] == 3
-        assert r["steps"][0] == r["steps"][1] == r["steps"][2] == r["steps"][3] > 1, n
+        assert r["steps"][0] == r["steps"][1] == r["steps"][2] > 1, n
         assert r["batch_vs_alone"] <= 1e-12, n
         assert r["cuda_vs_cpu"] <= 1e-12, n
 

@@ -1,7 +1,7 @@
-"""CPU and CUDA backends (launch per phase, the one-block and the cooperative-grid time
-loops) agree to 1e-12 in every field, with the CUDA kernels run by numba's simulator in
-a separate process (the simulator must be enabled before numba is
-imported, and the PTX tests need it off)."""
+"""CPU and CUDA backends (launch per phase, and the cooperative-grid time loop) agree to
+1e-12 in every field, with the CUDA kernels run by numba's simulator in a separate
+process (the simulator must be enabled before numba is imported, and the PTX tests need
+it off)."""
 
 import pytest
 import simulated
@@ -15,8 +15,7 @@ def differences():
     return simulated.result(SIM_SCRIPT)
 
 
-CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
-         ("walls-summation", "cuda-block")] + [
+CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases")] + [
     (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term")
     for p in ("cuda-phases", "cuda-grid")]
 
