@@ -6,6 +6,7 @@ control values once. Sums over neighbours are gathers in a fixed order (cells in
 particles in a cell by their previous index), so results do not depend on scheduling;
 the only atomics are counts and minima, which are order-independent."""
 import math
+import warnings
 
 import numpy as np
 
@@ -618,6 +619,7 @@ class CudaBackend:
          self.k_finish, self.k_block_loop, self.k_grid_loop, _) = bodies["cuda"]
         # "grid", "block" (time loop in one launch) or "phases" (launch per phase)
         self.loop = SMALL_SCENE_LOOP if n <= ONE_BLOCK_MAX else "phases"
+        self.grid_launched = False
         dev = cuda.get_current_device()
         # a cooperative grid must be co-resident: one block of SCAN_THREADS per SM (the
         # launch bounds allow 64 registers a thread, a full register file); the simulator
@@ -701,11 +703,22 @@ class CudaBackend:
         self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
 
     def run_steps(self, steps):
+        global SMALL_SCENE_LOOP
         if self.loop != "phases":
             s = self.s
-            kernel, blocks = (self.k_grid_loop, self.grid_blocks) if self.loop == "grid" else (self.k_block_loop, 1)
-            kernel[blocks, SCAN_THREADS](steps, *[s[k] for k in STATE], self.order, self.cursor,
-                                         *[self.spare[k] for k in PERMUTED])
+            args = (steps, *[s[k] for k in STATE], self.order, self.cursor, *[self.spare[k] for k in PERMUTED])
+            if self.loop == "grid":
+                try:
+                    self.k_grid_loop[self.grid_blocks, SCAN_THREADS](*args)
+                    self.grid_launched = True
+                    return
+                except Exception as err:  # at the first launch: no cudadevrt to link, no cooperative launch
+                    if self.grid_launched:
+                        raise
+                    warnings.warn(f"the cooperative-grid time loop cannot run here ({type(err).__name__}: "
+                                  f"{err}); small scenes run the one-block loop instead")
+                    self.loop = SMALL_SCENE_LOOP = "block"
+            self.k_block_loop[1, SCAN_THREADS](*args)
             return
         _, step = self._phases()
         for _ in range(steps):

@@ -74,7 +74,8 @@ def step_split(n, steps=20, repeats=7, warmup=5, precision="float64"):
         for loop in whole_loop:
             be.loop = loop
             be.run_steps(warmup)
-            whole_loop[loop] = statistics.median(be.time_steps(steps) / steps for _ in range(repeats))
+            if be.loop == loop:  # else it cannot run here (the backend warned): NaN
+                whole_loop[loop] = statistics.median(be.time_steps(steps) / steps for _ in range(repeats))
     be.loop = "phases"
     be.run_steps(warmup)
     be.synchronize()

@@ -75,6 +75,7 @@ def compare_seed():
         rows[density] = {
             "max_rel_diff": diff, "max_diff_over_field_max": scaled, "steps": {p: runs[p]["steps"] for p in runs},
             "wall_median_s": {p: statistics.median(v) for p, v in walls.items()},
+            "loop_ran": {p: runs[p]["loop"] for p in runs},
             "wall_all_s": walls, "compile_s": {p: runs[p]["compile_s"] for p in runs},
             "l1_rho_cuda": norms.errors(sol, problem)["L1"]["rho"], "device": runs["cuda-grid"]["device"]}
     return rows

@@ -20,3 +20,11 @@ def toro_table():
     if not path.exists():
         pytest.fail(f"{path} is missing: the Toro table ships in ../shared/data")
     return path
+
+
+def pytest_collection_modifyitems(items):
+    """Tests that wait on a CUDA-simulator process (a module with SIM_SCRIPT) run last:
+    the processes start when collection ends and run beside the rest of the suite, which
+    then need not wait on them at its start."""
+    waits = [bool(getattr(getattr(item, "module", None), "SIM_SCRIPT", None)) for item in items]
+    items[:] = [item for item, w in zip(items, waits) if not w] + [item for item, w in zip(items, waits) if w]
