@@ -2,7 +2,9 @@
 
 For a Sod-type scene (free ends, uniform h) at each particle count: the median time of
 a whole step launched per phase (CUDA events around 20 steps, after warm-up,
-repeated) and, where the scene fits one block, of the one-block time loop, the median time of
+repeated) and, up to GRID_LOOP_BENCH_MAX particles, of the cooperative-grid time loop
+(beyond the engine's ONE_BLOCK_MAX, to find where it stops paying), and up to
+ONE_BLOCK_MAX of the one-block loop, the median time of
 each launch group of the step (an event between launches), the bytes each group must
 move (each array it touches read or written once: `BYTES`), and the floor those bytes
 give at the copy bandwidth measured on the same card in the same run."""
@@ -29,6 +31,8 @@ BYTES_WRITTEN = {
     "scan": (), "scatter": ("order",), "gather": B.PERMUTED, "density": ("rho", "p", "c"),
     "forces": ("acc", "de", "dt_i"), "reduce_dt": (), "correct": ("vel", "e"), "finish": ()}
 INTEGER_SIZE = {"kind": 4, "pid": 8, "keys": 8, "order": 8}  # the rest hold the precision's reals
+# up to about 1e5 particles (block 0 alone sorts in the grid loop: ~100 a thread there)
+GRID_LOOP_BENCH_MAX = 200_000
 
 
 def bytes_per_particle(phase, precision="float64"):
@@ -62,16 +66,17 @@ def scene_at(n, precision="float64"):
 
 def step_split(n, steps=20, repeats=7, warmup=5, precision="float64"):
     """One row of the table for a Sod scene of about n fluid particles."""
-    from sph.cuda import CudaBackend
+    from sph import cuda as sph_cuda
     scene = scene_at(n, precision)
     host = engine.initial_state(scene)
     host["ctl"][B.T_END] = 1e30  # time a fixed number of steps; the dt floor stays the scene's
-    be = CudaBackend(engine.compiled_bodies(scene), scene.n)
+    be = sph_cuda.CudaBackend(engine.compiled_bodies(scene), scene.n)
     be.load(host)
     be.init()
-    whole_loop = {"block": np.nan, "grid": np.nan}  # the time loop in one launch, where it fits
-    if be.loop != "phases":
-        for loop in whole_loop:
+    whole_loop = {"block": np.nan, "grid": np.nan}  # the time loop in one launch
+    sizes = {"block": sph_cuda.ONE_BLOCK_MAX, "grid": GRID_LOOP_BENCH_MAX}
+    for loop in whole_loop:
+        if scene.n <= sizes[loop]:
             be.loop = loop
             be.run_steps(warmup)
             if be.loop == loop:  # else it cannot run here (the backend warned): NaN
@@ -150,7 +155,7 @@ def _print_one(ds):
               f"{float(r.particle_steps_per_s):10.3e} {float(r.floor_ms):9.4f} {float(r.fraction_of_floor):8.1%}  "
               + " ".join(f"{float(v):8.4f}" for v in r.phase_ms.values))
     for n, block, grid in zip(ds["size"].values, ds.ms_per_step_one_block.values, ds.ms_per_step_grid_loop.values):
-        if np.isfinite(block):
+        if np.isfinite(block) or np.isfinite(grid):
             print(f"N = {n}: time loop in one launch: one block {block:.4f} ms/step, cooperative grid "
                   f"{grid:.4f} ms/step")
     print(f"{'B/particle':>9s} " + " " * 55 + " ".join(f"{int(b):8d}" for b in ds.phase_bytes_per_particle.values))
