@@ -6,10 +6,11 @@ relative difference of each CUDA path from the CPU per field as JSON. Used by
 test_cuda_simulator."""
 import json
 import sys
+import warnings
 
 import numpy as np
 
-from sph import engine
+from sph import cuda, engine
 from sph.cpu import CpuBackend
 from sph.cuda import CudaBackend
 from studies import scenes
@@ -24,13 +25,24 @@ CASES = {
                                                                "monaghan-viscosity", "adaptive-h", "viscosity-switch",
                                                                "artificial-conductivity"]}, "summation", 10),
     "sod-float32": ("sod", {"n": 100, "precision": "float32"}, "summation", 10),
+    "sod-tiny": ("sod", {"n": 80}, "summation", 3),
 }
 
 # the cooperative-grid loop runs 64 simulated threads with barriers, so it takes the
 # small cases (the one-block loop: test_batch_simulator)
 GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
-         "walls-summation": GRID, "sod-every-term": GRID, "sod-float32": ("cuda-phases",)}
+         "walls-summation": GRID, "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
+         "sod-tiny": ("cuda-fallback",)}
+
+
+class _NoCooperativeLaunch:
+    """The grid kernel on a machine where it cannot launch (no cudadevrt to link)."""
+
+    def __getitem__(self, launch_config):
+        def launch(*args):
+            raise RuntimeError("no cooperative launch here")
+        return launch
 
 
 def compare(name):
@@ -45,13 +57,20 @@ def compare(name):
             be = CpuBackend(bodies, scene.n, engine.STATE)
         else:
             be = CudaBackend(bodies, scene.n)
-            be.loop = {"cuda-block": "block", "cuda-grid": "grid"}.get(key, "phases")
+            be.loop = {"cuda-block": "block", "cuda-grid": "grid", "cuda-fallback": "grid"}.get(key, "phases")
+            if key == "cuda-fallback":
+                be.k_grid_loop = _NoCooperativeLaunch()
         be.load(host)
         if key == "cuda-tiled":  # the tiled scan of large grids, on this small one
             be.tiled = True
             tiles = be.tile_sums.size
         be.init()
-        be.run_steps(steps)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            be.run_steps(steps)
+        if key == "cuda-fallback":
+            fallback = {"warned": any("one-block loop" in str(w.message) for w in caught), "loop": be.loop}
+            cuda.SMALL_SCENE_LOOP = "grid"  # the backend switched it for later scenes
         out[key] = engine._sorted(be.fetch(engine.OUTPUT))
         out[key]["steps"] = int(be.control()[0][5])
     def rel(a, b):  # in float64, where 1e-300 does not underflow
@@ -68,6 +87,8 @@ def compare(name):
         diff[path]["scaled"] = {k: scaled(out["cpu"][k], out[path][k]) for k in ("pos", "vel", "rho", "e", "p")}
     diff["steps"] = {k: out[k]["steps"] for k in ("cpu",) + PATHS[name]}
     diff["n"] = scene.n
+    if "cuda-fallback" in PATHS[name]:
+        diff["fallback"] = fallback
     if "cuda-tiled" in PATHS[name]:
         diff["tiles"] = tiles
     return diff

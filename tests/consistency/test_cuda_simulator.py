@@ -15,7 +15,8 @@ def differences():
     return simulated.result(SIM_SCRIPT)
 
 
-CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases")] + [
+CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
+         ("sod-tiny", "cuda-fallback")] + [
     (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term")
     for p in ("cuda-phases", "cuda-grid")]
 
@@ -39,3 +40,7 @@ def test_cpu_and_simulated_cuda_agree(differences, case, path):
 
 def test_tiled_scan_spans_several_tiles(differences):
     assert differences["sod-summation"]["tiles"] >= 3  # so tile offsets are exercised
+
+
+def test_grid_loop_that_cannot_launch_falls_back_to_the_one_block_loop_with_a_warning(differences):
+    assert differences["sod-tiny"]["fallback"] == {"warned": True, "loop": "block"}
