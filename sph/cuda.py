@@ -311,12 +311,10 @@ def _reduce_dt(dt_i, kind, ctl):
 
 
 def _build(bodies):
-    cell_of = _device(bodies["cell_of"])
-    density = _device(bodies["density"])
-    forces = _device(bodies["forces"])
-    advance = _device(bodies["advance"])
-    correct = _device(bodies["correct"])
-    finish = _device(bodies["finish"])
+    (cell_of, density, forces, advance, correct, finish, density_sums, h_cap, h_next, density_store, force_sums,
+     force_store) = (_device(bodies[k]) for k in ("cell_of", "density", "forces", "advance", "correct", "finish",
+                                                  "density_sums", "h_cap", "h_next", "density_store",
+                                                  "force_sums", "force_store"))
 
     @cuda.jit
     def k_keys(pos, keys, grid_f, grid_i, ctl):
@@ -365,15 +363,10 @@ def _build(bodies):
 
     continuity = bodies["continuity"]
     adaptive = bodies["adaptive"]
-    # the team sums go through a 3-column buffer: how many passes each needs
-    density_passes = 2 if adaptive and bodies["pressure_energy"] else 1
-    force_passes = 3 if bodies["divergence"] else 2 if bodies["dim"] > 1 or bodies["diffusion"] else 1
-    density_sums = _device(bodies["density_sums"])
-    h_cap = _device(bodies["h_cap"])
-    h_next = _device(bodies["h_next"])
-    density_store = _device(bodies["density_store"])
-    force_sums = _device(bodies["force_sums"])
-    force_store = _device(bodies["force_store"])
+    # the team sums go through a 3-column buffer, in as few passes as the scene's terms need
+    density_dys = adaptive and bodies["pressure_energy"]
+    force_a12_drho = bodies["dim"] > 1 or bodies["diffusion"]
+    force_div = bodies["divergence"]
 
     @cuda.jit(device=True)
     def team_density_sums(busy, i, hi, lane, t, buf, pos, m, h, e, cell_start, cell_count, grid_f, grid_i):
@@ -383,7 +376,7 @@ def _build(bodies):
                                             grid_i)
         buf[t, 0], buf[t, 1], buf[t, 2] = rs, drs, ys
         rs, drs, ys = _team_combine(buf, t, lane, 3, -1)
-        if density_passes > 1:
+        if density_dys:
             buf[t, 0] = dys
             dys, _, _ = _team_combine(buf, t, lane, 1, -1)
         return rs, drs, ys, dys
@@ -430,10 +423,10 @@ def _build(bodies):
                                                             omega, par)
         buf[t, 0], buf[t, 1], buf[t, 2] = a0, dei, vsig
         a0, dei, vsig = _team_combine(buf, t, lane, 3, 2)
-        if force_passes > 1:
+        if force_a12_drho:
             buf[t, 0], buf[t, 1], buf[t, 2] = a1, a2, drhoi
             a1, a2, drhoi = _team_combine(buf, t, lane, 3, -1)
-        if force_passes > 2:
+        if force_div:
             buf[t, 0] = divi
             divi, _, _ = _team_combine(buf, t, lane, 1, -1)
         if active and lane == 0:
