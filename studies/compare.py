@@ -7,7 +7,9 @@ Rules (each case is a point of the sweep grid present in both):
 - wall time regresses only when now > base * TIME_RATIO and now - base > TIME_FLOOR_S:
   both a ratio and an absolute margin, so the jitter of a shared 2-core machine on
   millisecond cases cannot trip it (wall_s is already a median over repeats for short
-  cases);
+  cases). The floor is 0.25 s because a CI run once measured a 37 ms case (median of 3)
+  above 87 ms with nothing changed; an honest slowdown of the seed study (306 steps)
+  by a millisecond a step still clears it;
 - a case that ran (ok) in the baseline and fails now is a regression;
 - cases only in one of the two are listed as new or missing, not failures.
 """
@@ -21,7 +23,7 @@ from studies.errors import InputError
 RTOL = 0.02
 ATOL = {"norm": 1e-12, "drift": 1e-10}
 TIME_RATIO = 1.5
-TIME_FLOOR_S = 0.05
+TIME_FLOOR_S = 0.25
 DRIFTS = ("mass_drift", "momentum_drift", "energy_drift")
 
 
@@ -56,10 +58,13 @@ class Comparison:
         return bool(self.regressions)
 
     def regressed_cases(self):
-        """'case (metric, metric, ...)' for every case with a regression."""
+        """'case (metric base -> now, ...)' for every case with a regression."""
         grouped = {}
         for r in self.regressions:
-            case, what = (r.case, r.metric) if isinstance(r, Row) else (r[0], "status")
+            if isinstance(r, Row):
+                case, what = r.case, f"{r.metric} {r.base:.4g} -> {r.now:.4g}"
+            else:
+                case, what = r[0], f"status {r[1]} -> {r[2]}"
             grouped.setdefault(label(case), []).append(what)
         return [f"{case} ({', '.join(metrics)})" for case, metrics in grouped.items()]
 

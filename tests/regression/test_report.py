@@ -65,7 +65,7 @@ def test_an_injected_slowdown_is_a_speed_regression(tmp_path, capsys, monkeypatc
     _, path = runner.run(load_study("sod_seed"), tmp_path, backend="cpu")
     assert main(["report", str(path), "--baseline", str(BASELINES / "sod_seed.nc")]) == 1
     verdict = capsys.readouterr().out.splitlines()[0]
-    assert "density=summation (wall_s)" in verdict and "density=continuity (wall_s)" in verdict
+    assert "density=summation (wall_s" in verdict and "density=continuity (wall_s" in verdict
     assert "L1_rho" not in verdict
 
 
