@@ -28,7 +28,7 @@ def batch_key(scene):
 def run_batch(scenes, check_every=64):
     """Advance every scene to its t_end together. Returns one entry per scene, in order:
     the dict engine.run returns (wall_s: the batch's time loop over the number of cases;
-    batch_wall_s, batch_size) or the SimulationError that stopped it."""
+    batch_wall_s, batch_size; loop 'batch') or the SimulationError that stopped it."""
     from numba import cuda
     from sph.cuda import PERMUTED, SCAN_THREADS, CudaBackend
     keys = {batch_key(s) for s in scenes}
@@ -79,7 +79,8 @@ def run_batch(scenes, check_every=64):
             continue
         out.append({"state": state, "t": float(ctl[B.T]), "steps": int(ctl[B.STEPS]),
                     "wall_s": wall / len(scenes), "batch_wall_s": wall, "batch_size": len(scenes),
-                    "compile_s": compile_s, "backend": "cuda", "device": name, "frames": []})
+                    "compile_s": compile_s, "backend": "cuda", "device": name, "loop": "batch",
+                    "frames": []})
     return out
 
 

@@ -42,7 +42,7 @@ def _run(args, report):
             from studies.solution import write_netcdf
             last = particles.to_solution({"state": err.state, "t": err.t, "steps": err.steps,
                                           "wall_s": float("nan"), "backend": args.backend,
-                                          "device": "", "compile_s": float("nan")},
+                                          "device": "", "compile_s": float("nan"), "loop": ""},
                                          problem, method, scenes.build(problem, method))
             write_netcdf(last.assign_attrs(status=f"failed: {err}"), args.out)
             print(f"wrote the last good state (t = {err.t:.6g}) to {args.out}")

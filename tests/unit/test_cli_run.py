@@ -18,7 +18,8 @@ def test_run_writes_a_particle_solution(tmp_path, capsys):
     assert "backend: cpu" in text and "L1 on [-0.5, 0.5]" in text
     ds = xr.open_dataset(out, engine="h5netcdf")
     assert set(ds.data_vars) >= {"rho", "v", "p", "e", "m", "h"} and ds.sizes["x"] == 800
-    assert ds.attrs["backend"] == "cpu" and ds.attrs["steps"] > 100 and 0 < ds.attrs["wall_s"] < 60
+    assert ds.attrs["backend"] == "cpu" and ds.attrs["loop"] == "cpu"
+    assert ds.attrs["steps"] > 100 and 0 < ds.attrs["wall_s"] < 60
     assert json.loads(ds.attrs["method"])["h"] == 0.01
     assert np.all(np.diff(ds.x.values) >= 0)
 
