@@ -1,8 +1,10 @@
 """CPU backend: the bodies in numba `prange` loops, the whole time loop compiled.
 
 Parallel even for small scenes: on the 2-core CI machine the seed scene (800
-particles, 306 steps) takes 0.079 s parallel against 0.21 s serial (median of 5, numba's
-default threading layer; OMP_WAIT_POLICY=passive and the workqueue layer were slower)."""
+particles, 306 steps) takes 0.065 s parallel against 0.116 s serial (median of 15, numba's
+default threading layer; OMP_WAIT_POLICY=passive and the workqueue layer were slower).
+The sort returns early when the cell keys already come out in order (most steps in 1D):
+its argsort and the permutation of 15 arrays were 13% of the seed's time loop."""
 import numba
 import numpy as np
 
@@ -48,6 +50,11 @@ def build(bodies):
         for cell in range(cell_count.size):
             cell_start[cell] = total
             total += cell_count[cell]
+        for i in range(n - 1):  # in 1D particles seldom change cells out of order: skip the identity
+            if keys[i] > keys[i + 1]:
+                break
+        else:
+            return
         order = np.argsort(keys, kind="mergesort")
         tmp = np.empty(n, dtype=pos.dtype)
         for a in (pos, vel, acc_old):

@@ -70,7 +70,9 @@ def test_cell_lists_match_all_pairs(boundary, seed, conductivity):
     rng = np.random.default_rng(seed)
     n = 300
     domain = (0.0, 1.0)
-    x = np.sort(rng.uniform(0.02, 0.98, n))
+    x = rng.uniform(0.02, 0.98, n)
+    if seed != 3:  # seeds 1 and 2 start in cell order (the sort is skipped), 3 in draw order
+        x = np.sort(x)
     h = np.full(n, 0.02) if boundary == "periodic" else rng.uniform(0.01, 0.03, n)
     scene = engine.Scene(pos=x[None, :], vel=rng.normal(0, 1, (1, n)), rho=np.ones(n),
                          e=rng.uniform(0.5, 2.0, n), m=rng.uniform(0.5, 1.5, n) / n, h=h, gamma=1.4,
