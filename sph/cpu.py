@@ -123,6 +123,7 @@ def build(bodies):
 
 class CpuBackend:
     name = "cpu"
+    loop = "cpu"
 
     def __init__(self, bodies, n, state_names):
         self.names = state_names

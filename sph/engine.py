@@ -244,8 +244,8 @@ def pressure(state, gamma, terms):
 
 def run(scene, backend="auto", check_every=64, snapshots=0):
     """Advance a scene to t_end. Returns a dict with the host state (sorted by pid),
-    t, steps, wall_s (the time loop alone), compile_s, backend, device, loop (the CUDA
-    backend's: grid, block or phases), and `frames`:
+    t, steps, wall_s (the time loop alone), compile_s, backend, device, loop (cpu, or the
+    CUDA backend's: grid, block or phases), and `frames`:
     the states at `snapshots` evenly spaced times before t_end (the time step is
     clipped to land on each)."""
     scene.validate()
@@ -288,7 +288,7 @@ def run(scene, backend="auto", check_every=64, snapshots=0):
     wall = time.perf_counter() - start
     return {"state": _sorted(be.fetch(OUTPUT)), "t": float(ctl[B.T]),
             "steps": int(ctl[B.STEPS]), "wall_s": wall, "compile_s": compile_s,
-            "backend": be.name, "device": be.device, "loop": getattr(be, "loop", "cpu"), "frames": frames}
+            "backend": be.name, "device": be.device, "loop": be.loop, "frames": frames}
 
 
 def describe_failure(fail, ctl):
