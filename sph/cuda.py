@@ -441,7 +441,8 @@ def _build(bodies):
                    dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
                    de_old2, drho_old2, kind2, alpha2, dalpha_old2):
         """One block's first phases of a step: advance and cell keys for every particle,
-        the stable sort by cell, and the permutation of the carried arrays."""
+        the stable sort by cell, and the permutation of the carried arrays, skipped (bit
+        for bit the same) when the keys already come out in order."""
         n, ncell = pid.size, cell_count.size
         for i in range(t, n, nt):
             advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
@@ -450,11 +451,16 @@ def _build(bodies):
         for cell in range(t, ncell, nt):
             cell_count[cell] = 0
         cuda.syncthreads()
+        in_order = 1
         for i in range(t, n, nt):
             cuda.atomic.add(cell_count, keys[i], 1)
-        cuda.syncthreads()
+            if i > 0 and keys[i - 1] > keys[i]:
+                in_order = 0
+        in_order = cuda.syncthreads_and(in_order)
         _block_scan(cell_count, cell_start, cursor)
         cuda.syncthreads()
+        if in_order:  # in 1D nearly every step: the stable sort is the identity
+            return
         for i in range(t, n, nt):
             order[cuda.atomic.add(cursor, keys[i], 1)] = i
         cuda.syncthreads()

@@ -128,7 +128,13 @@ if __name__ == "__main__":
     result = {"host": platform.node(), "seed": compare_seed()}
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     for density, r in result["seed"].items():
-        print(density, "max |cuda - cpu| / max |cpu| per field:", json.dumps(r["max_diff_over_field_max"]))
+        print(f"sod-seed {density} on {r['device']}: L1(rho) {r['l1_rho_cuda']:.4e}; steps {r['steps']}")
+        for path, median in r["wall_median_s"].items():
+            d = r["max_rel_diff"].get(path)
+            worst = f"max rel diff from cpu {max(d.values()):.2e}" if d else ""
+            print(f"  {path:12s} {r['loop_ran'][path]:6s} time loop median {median * 1e3:9.3f} ms  "
+                  f"compile {r['compile_s'][path]:6.2f} s  {worst}")
+        print("  max |cuda - cpu| / max |cpu| per field:", json.dumps(r["max_diff_over_field_max"]))
     if "--scenes" in sys.argv:
         result["scenes"] = compare_scenes()
         (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
@@ -140,12 +146,6 @@ if __name__ == "__main__":
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
     result["speed_vs_error"] = speed_vs_error()
     (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
-    for density, r in result["seed"].items():
-        print(f"sod-seed {density} on {r['device']}: L1(rho) {r['l1_rho_cuda']:.4e}; steps {r['steps']}")
-        for path, median in r["wall_median_s"].items():
-            d = r["max_rel_diff"].get(path)
-            worst = f"max rel diff from cpu {max(d.values()):.2e}" if d else ""
-            print(f"  {path:12s} time loop median {median * 1e3:9.3f} ms  compile {r['compile_s'][path]:6.2f} s  {worst}")
     b = result["batched"]
     print(f"batched sweep: {b['cases']} cases, one after another {b['sequential_s']:.4f} s, batched "
           f"{b['batch_s']:.4f} s, speedup {b['speedup']:.1f}x, max rel diff {b['max_rel_diff_rho']:.1e}")

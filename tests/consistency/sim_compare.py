@@ -28,12 +28,30 @@ CASES = {
     "sod-tiny": ("sod", {"n": 80}, "summation", 3),
 }
 
+# cases whose particles are put out of cell order after init, so that the first step's
+# sort must permute: the loops skip the permutation when the keys come out in order
+SHUFFLED = ("walls-summation", "sod-tiny")
 # the cooperative-grid loop runs 64 simulated threads with barriers, so it takes the
 # small cases (the one-block loop: test_batch_simulator)
 GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
          "walls-summation": GRID, "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
          "sod-tiny": ("cuda-fallback",)}
+
+
+GRID_ARRAYS = ("cell_start", "cell_count", "grid_f", "grid_i", "ctl", "fail", "par")
+
+
+def _shuffle(be, n):
+    """Permute every per-particle array of a backend's state the same way."""
+    order = np.random.default_rng(5).permutation(n)
+    for k, v in be.fetch(engine.STATE).items():
+        if k not in GRID_ARRAYS and v.shape[-1] == n:
+            moved = np.ascontiguousarray(v[..., order])
+            if isinstance(be, CpuBackend):
+                be.s[k][...] = moved
+            else:
+                be.s[k].copy_to_device(moved)
 
 
 class _NoCooperativeLaunch:
@@ -65,6 +83,8 @@ def compare(name):
             be.tiled = True
             tiles = be.tile_sums.size
         be.init()
+        if name in SHUFFLED:
+            _shuffle(be, scene.n)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             be.run_steps(steps)
