@@ -40,10 +40,11 @@ def _ptx(kernel, names, host):
     return ptx
 
 
+# every optional term in one variant: each variant costs a compile of ~25 s on CI's 2 cores
 @pytest.mark.parametrize("density,boundary,extra,precision", [
     ("summation", "buffer", [], "float64"), ("continuity", "periodic", [], "float64"),
-    ("summation", "walls", ["artificial-conductivity"], "float64"), ("summation", "buffer", [], "float32"),
-    ("summation", "buffer", ["adaptive-h", "pressure-energy"], "float64")])
+    ("summation", "walls", ["adaptive-h", "pressure-energy", "viscosity-switch", "artificial-conductivity"],
+     "float64"), ("summation", "buffer", [], "float32")])
 def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
     problem = "density-wave" if boundary == "periodic" else "sod"
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
