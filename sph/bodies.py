@@ -8,7 +8,7 @@ scene asked for, so an unused term is neither compiled nor branched on at run ti
 
 Layout: positions and velocities are (dim, N); scalars are (N,). Particles are sorted
 by cell before each density pass, so a cell's particles are contiguous. `grid_f` holds
-[lo_0.., inv_cell_0.., period_0, wall_lo, wall_hi]; `grid_i` holds [ncell_0.., stride_0..].
+[lo_0.., inv_cell_0.., period_0, wall_lo, wall_hi, open]; `grid_i` holds [ncell_0.., stride_0..].
 `ctl` holds the time-loop control values named below, on the device; `par` the scene's
 physics parameters (PAR), read at run time, so scenes that differ only in them share
 one compiled set of bodies.
@@ -44,8 +44,11 @@ FROZEN = 1
 H_ITERATIONS = 30
 H_TOLERANCE = 1e-10
 # open: free ends with buffers; a buffer particle that drifts into the domain becomes
-# fluid (inflow), a fluid particle that leaves it becomes buffer (outflow)
-BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 3}
+# fluid (inflow), a fluid particle that leaves it becomes buffer (outflow). That is the
+# only difference from free ends, so it is read at run time (grid_f's last slot) and
+# the two share one compile (SHARED_COMPILE)
+BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
+SHARED_COMPILE = {"open": "free"}
 
 
 def make_bodies(dim, kernel, terms, boundary):
@@ -62,7 +65,6 @@ def make_bodies(dim, kernel, terms, boundary):
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
     walls = mode == 2
-    open_ends = mode == 3
     noff = 3**dim
 
     @numba.njit(inline="always")
@@ -376,6 +378,7 @@ def make_bodies(dim, kernel, terms, boundary):
             return
         dt = ctl[DT]
         lo, hi = grid_f[2 * dim + 1], grid_f[2 * dim + 2]
+        open_ends = grid_f[2 * dim + 3] != 0.0
         if kind[i] == FROZEN:
             for k in range(dim):
                 pos[k, i] += vel[k, i] * dt

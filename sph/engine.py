@@ -157,7 +157,8 @@ def _grid(scene):
         raise SceneError(f"domain = {list(scene.domain)}: a periodic box needs >= 3 kernel supports")
     stride = np.cumprod(np.concatenate([[1], ncell[:-1]])).astype(np.int64)
     period = scene.domain[1] - scene.domain[0]
-    grid_f = np.concatenate([lo, inv, [period, scene.domain[0], scene.domain[1]]])
+    open_ends = 1.0 if scene.boundary == "open" else 0.0
+    grid_f = np.concatenate([lo, inv, [period, scene.domain[0], scene.domain[1], open_ends]])
     return grid_f, np.concatenate([ncell, stride]), int(np.prod(ncell))
 
 
@@ -198,7 +199,8 @@ _BODIES = {}
 def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them (the
     physics parameters are read at run time from `par`)."""
-    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), scene.boundary, scene.precision)
+    boundary = B.SHARED_COMPILE.get(scene.boundary, scene.boundary)
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), boundary, scene.precision)
 
 
 def compiled_bodies(scene):

@@ -193,3 +193,19 @@ def test_adaptive_pressure_energy_against_all_pairs():
     np.testing.assert_allclose(got["de"], de, rtol=1e-10, atol=1e-12 * np.abs(de).max())
     assert abs(np.sum(m * got["acc"][0])) < 1e-12 * np.sum(m * np.abs(acc))
     assert abs(np.sum(m * (got["de"] + vs * got["acc"][0]))) < 1e-12 * np.sum(m * np.abs(de))
+
+
+def test_free_and_open_ends_share_one_compile_and_only_open_turns_a_leaver_into_buffer():
+    terms, kinds = BASE + ("summation-density",), {}
+    for boundary in ("free", "open"):
+        scene = _scene(terms, v=(0.0, 0.0, 20.0), boundary=boundary)
+        be = CpuBackend(engine.compiled_bodies(scene), scene.n, engine.STATE)
+        be.load(engine.initial_state(scene))
+        be.init()
+        be.run_steps(20)
+        out = engine._sorted(be.fetch(("pid", "pos", "kind")))
+        kinds[boundary], x = out["kind"], out["pos"][0]
+    assert engine.compile_key(_scene(terms, boundary="free")) == engine.compile_key(_scene(terms, boundary="open"))
+    assert list(kinds["free"]) == [0, 0, 0]
+    left = (x < 0.0) | (x > 1.0)  # the domain is [0, 1]; the fast particle is past x = 1
+    assert left[2] and list(kinds["open"] == engine.B.FROZEN) == list(left)
