@@ -46,9 +46,8 @@ H_TOLERANCE = 1e-10
 # open: free ends with buffers; a buffer particle that drifts into the domain becomes
 # fluid (inflow), a fluid particle that leaves it becomes buffer (outflow). That is the
 # only difference from free ends, so it is read at run time (grid_f's last slot) and
-# the two share one compile (SHARED_COMPILE)
+# the two compile as one mode
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
-SHARED_COMPILE = {"open": "free"}
 
 
 def make_bodies(dim, kernel, terms, boundary):

@@ -198,9 +198,9 @@ _BODIES = {}
 
 def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them (the
-    physics parameters are read at run time from `par`)."""
-    boundary = B.SHARED_COMPILE.get(scene.boundary, scene.boundary)
-    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), boundary, scene.precision)
+    physics parameters are read at run time from `par`, open ends from `grid_f`)."""
+    mode = B.BOUNDARY_MODES[scene.boundary]
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), mode, scene.precision)
 
 
 def compiled_bodies(scene):

@@ -40,7 +40,7 @@ def _ptx(kernel, names, host):
     return ptx
 
 
-# every optional term in one variant: each variant costs a compile of ~25 s on CI's 2 cores
+# every optional term in one variant: a variant is a compile of 25-50 s on 2 cores
 @pytest.mark.parametrize("density,boundary,extra,precision", [
     ("summation", "buffer", [], "float64"), ("continuity", "periodic", [], "float64"),
     ("summation", "walls", ["adaptive-h", "pressure-energy", "viscosity-switch", "artificial-conductivity"],

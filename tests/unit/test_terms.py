@@ -204,8 +204,8 @@ def test_free_and_open_ends_share_one_compile_and_only_open_turns_a_leaver_into_
         be.init()
         be.run_steps(20)
         out = engine._sorted(be.fetch(("pid", "pos", "kind")))
-        kinds[boundary], x = out["kind"], out["pos"][0]
+        kinds[boundary], x_open = out["kind"], out["pos"][0]
     assert engine.compile_key(_scene(terms, boundary="free")) == engine.compile_key(_scene(terms, boundary="open"))
     assert list(kinds["free"]) == [0, 0, 0]
-    left = (x < 0.0) | (x > 1.0)  # the domain is [0, 1]; the fast particle is past x = 1
+    left = (x_open < 0.0) | (x_open > 1.0)  # the domain is [0, 1]; the fast particle is past x = 1
     assert left[2] and list(kinds["open"] == engine.B.FROZEN) == list(left)
