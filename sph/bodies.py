@@ -50,6 +50,12 @@ H_TOLERANCE = 1e-10
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
 
 
+# IEEE arithmetic, as in the CUDA kernels: a division by zero whose result a branch
+# discards must not raise. (The prange loops compiled the bodies this way already; an
+# explicit model lets the CPU backend compile each body once, for a uint64 index.)
+body = numba.njit(error_model="numpy")
+
+
 def make_bodies(dim, kernel, terms, boundary):
     """Compile the bodies for one scene specification; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
@@ -71,7 +77,7 @@ def make_bodies(dim, kernel, terms, boundary):
         c = int(math.floor((x - grid_f[k]) * grid_f[dim + k]))
         return min(max(c, 0), grid_i[k] - 1)
 
-    @numba.njit
+    @body
     def cell_of(i, pos, grid_f, grid_i):
         lin = 0
         for k in range(dim):
@@ -207,7 +213,7 @@ def make_bodies(dim, kernel, terms, boundary):
         p[i] = (g - 1.0) * ys if pressure_energy else physics.pressure(rs, e[i], g)
         c[i] = physics.sound_speed(rs, p[i], g)
 
-    @numba.njit
+    @body
     def density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par):
         """Summation density, then the EOS. Fixed h: rho_i = sum_j m_j W(r_ij, h_ij) with
         the pair length h_ij = (h_i + h_j) / 2 the forces use (with a gather length h_i
@@ -243,7 +249,8 @@ def make_bodies(dim, kernel, terms, boundary):
         gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
         pri = pi / (rhoi * rhoi)
-        gri = pri / omega[i] if adaptive else pri
+        # with pressure-energy omega holds A_i, zero where P is uniform, and gri is unused
+        gri = pri / omega[i] if adaptive and not pressure_energy else pri
         inv_pi = 1.0 / pi
         a0 = 0.0
         a1 = 0.0
@@ -346,7 +353,7 @@ def make_bodies(dim, kernel, terms, boundary):
             limit = min(limit, par[CFL_FORCE] * math.sqrt(hi / amag))
         dt_i[i] = limit
 
-    @numba.njit
+    @body
     def forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
                cell_start, cell_count, grid_f, grid_i, ctl, alpha_p, dalpha, omega, par):
         """Momentum and energy equations in Monaghan's symmetric form; where the scene
@@ -366,7 +373,7 @@ def make_bodies(dim, kernel, terms, boundary):
                                                         cell_count, grid_f, grid_i, alpha_p, omega, par)
         force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, h, rho, c, acc, de, drho, dt_i, alpha_p, dalpha, par)
 
-    @numba.njit
+    @body
     def advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
                 alpha_p, dalpha, dalpha_old, par):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
@@ -404,7 +411,7 @@ def make_bodies(dim, kernel, terms, boundary):
             p[i] = physics.pressure(rho[i], e[i], par[GAMMA])
             c[i] = physics.sound_speed(rho[i], p[i], par[GAMMA])
 
-    @numba.njit
+    @body
     def correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, ctl,
                 alpha_p, dalpha, dalpha_old, par):
         """Second kick: replace the predicted half of the step by the new rates, then
@@ -434,7 +441,7 @@ def make_bodies(dim, kernel, terms, boundary):
             return 0
         return pid[i] * 8 + code
 
-    @numba.njit
+    @body
     def finish(ctl, fail):
         """Close the step just taken and choose the next: t += dt, dt = min over
         particles, clipped to t_end; a collapsing step is a failure."""

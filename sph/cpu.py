@@ -4,7 +4,11 @@ Parallel even for small scenes: on the 2-core CI machine the seed scene (800
 particles, 306 steps) takes 0.065 s parallel against 0.116 s serial (median of 15, numba's
 default threading layer; OMP_WAIT_POLICY=passive and the workqueue layer were slower).
 The sort returns early when the cell keys already come out in order (most steps in 1D):
-its argsort and the permutation of 15 arrays were 13% of the seed's time loop."""
+its argsort and the permutation of 15 arrays were 13% of the seed's time loop.
+
+The bodies take the particle index as uint64: a prange loop's index is unsigned inside
+its parallel loop but signed when the caller is first typed, so without the cast every
+body compiled twice per scene specification (3-5 s of its 13-17 s)."""
 import numba
 import numpy as np
 
@@ -25,8 +29,36 @@ def _permute2(a, order, tmp):
         a[d, :] = tmp
 
 
+@numba.njit
+def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                  keys, cell_start, cell_count, alpha, dalpha_old):
+    """The cell lists from the keys, and the carried arrays in key order. Independent of
+    the scene's terms, so compiled once per process (per precision), not per scene."""
+    n = pid.size
+    cell_count[:] = 0
+    for i in range(n):
+        cell_count[keys[i]] += 1
+    total = 0
+    for cell in range(cell_count.size):
+        cell_start[cell] = total
+        total += cell_count[cell]
+    for i in range(n - 1):  # in 1D particles seldom change cells out of order: skip the identity
+        if keys[i] > keys[i + 1]:
+            break
+    else:
+        return
+    order = np.argsort(keys, kind="mergesort")
+    tmp = np.empty(n, dtype=pos.dtype)
+    for a in (pos, vel, acc_old):
+        _permute2(a, order, tmp)
+    for a in (m, h, rho, e, p, c, de_old, drho_old, alpha, dalpha_old):
+        _permute(a, order, tmp)
+    _permute(pid, order, np.empty(n, dtype=pid.dtype))
+    _permute(kind, order, np.empty(n, dtype=kind.dtype))
+
+
 def build(bodies):
-    """Compile (init, run_steps) for one set of bodies."""
+    """Compile (evaluate, run_steps) for one set of bodies."""
     cell_of = bodies["cell_of"]
     density = bodies["density"]
     forces = bodies["forces"]
@@ -40,29 +72,10 @@ def build(bodies):
     def sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
                      keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old):
         """Stable sort by cell (ties keep the current order), as the CUDA counting sort."""
-        n = pid.size
-        for i in numba.prange(n):
-            keys[i] = cell_of(i, pos, grid_f, grid_i)
-        cell_count[:] = 0
-        for i in range(n):
-            cell_count[keys[i]] += 1
-        total = 0
-        for cell in range(cell_count.size):
-            cell_start[cell] = total
-            total += cell_count[cell]
-        for i in range(n - 1):  # in 1D particles seldom change cells out of order: skip the identity
-            if keys[i] > keys[i + 1]:
-                break
-        else:
-            return
-        order = np.argsort(keys, kind="mergesort")
-        tmp = np.empty(n, dtype=pos.dtype)
-        for a in (pos, vel, acc_old):
-            _permute2(a, order, tmp)
-        for a in (m, h, rho, e, p, c, de_old, drho_old, alpha, dalpha_old):
-            _permute(a, order, tmp)
-        _permute(pid, order, np.empty(n, dtype=pid.dtype))
-        _permute(kind, order, np.empty(n, dtype=kind.dtype))
+        for i in numba.prange(pid.size):
+            keys[i] = cell_of(np.uint64(i), pos, grid_f, grid_i)
+        _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
+                      keys, cell_start, cell_count, alpha, dalpha_old)
 
     @jit
     def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
@@ -76,9 +89,9 @@ def build(bodies):
                      keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old)
         if not continuity:
             for i in numba.prange(n):
-                density(i, pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par)
+                density(np.uint64(i), pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par)
         for i in numba.prange(n):
-            forces(i, pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
+            forces(np.uint64(i), pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
                    cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha, omega, par)
         dt_min = np.inf
         for i in range(n):
@@ -96,29 +109,20 @@ def build(bodies):
             if ctl[DONE] != 0.0:
                 break
             for i in numba.prange(n):
-                advance(i, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
+                advance(np.uint64(i), pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
                         alpha, dalpha, dalpha_old, par)
             evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                      kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
                      omega, par)
             for i in numba.prange(n):
-                codes[i] = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
+                codes[i] = correct(np.uint64(i), pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
                                    drho_old, kind, ctl, alpha, dalpha, dalpha_old, par)
             for i in range(n):
                 if codes[i] != 0:
                     fail[0] = min(fail[0], codes[i])
             finish(ctl, fail)
 
-    @numba.njit
-    def init(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-             kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha, dalpha_old,
-             omega, par):
-        evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
-                 omega, par)
-        finish(ctl, fail)
-
-    return init, run_steps
+    return evaluate, run_steps
 
 
 class CpuBackend:
@@ -130,7 +134,8 @@ class CpuBackend:
         self.device = f"cpu ({numba.config.NUMBA_NUM_THREADS} threads)"
         if "cpu" not in bodies:  # compiled once per scene specification, reused by later runs
             bodies["cpu"] = build(bodies)
-        self._init, self._run = bodies["cpu"]
+        self._evaluate, self._run = bodies["cpu"]
+        self._finish = bodies["finish"]
 
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}
@@ -139,7 +144,9 @@ class CpuBackend:
         return [self.s[k] for k in self.names]
 
     def init(self):
-        self._init(*self._args())
+        # from Python: it runs once a run, and compiled it cost ~1 s per scene specification
+        self._evaluate(*[self.s[k] for k in self.names if k != "fail"])
+        self._finish(self.s["ctl"], self.s["fail"])
 
     def run_steps(self, steps):
         self._run(steps, *self._args())
