@@ -40,11 +40,12 @@ def _ptx(kernel, names, host):
     return ptx
 
 
-# every optional term in one variant: a variant is a compile of 25-50 s on 2 cores
+# every optional term in one variant, float32 storage in another: a variant is a
+# compile of 18-30 s on 2 cores
 @pytest.mark.parametrize("density,boundary,extra,precision", [
-    ("summation", "buffer", [], "float64"), ("continuity", "periodic", [], "float64"),
+    ("summation", "buffer", [], "float64"), ("continuity", "periodic", [], "float32"),
     ("summation", "walls", ["adaptive-h", "pressure-energy", "viscosity-switch", "artificial-conductivity"],
-     "float64"), ("summation", "buffer", [], "float32")])
+     "float64")])
 def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
     problem = "density-wave" if boundary == "periodic" else "sod"
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
