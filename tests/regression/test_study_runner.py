@@ -105,8 +105,9 @@ def test_sigkill_mid_study_then_rerun_equals_an_uninterrupted_run(tmp_path):
     stored = len(list((killed / "cases").glob("*.nc")))
     assert 3 <= stored < 9, stored  # killed part-way
     assert not (killed / "kill.nc").exists()
-    subprocess.run(cmd + ["--out", str(killed)], env=env, cwd=ROOT, check=True, capture_output=True)
-    whole, _ = runner.run(study.load(spec), tmp_path / "whole", backend="cpu")  # in-process: compiled already
+    # the rerun and the uninterrupted run in this process, where the solvers are compiled already
+    assert main(["study", str(spec), "--backend", "cpu", "--no-plots", "--out", str(killed)]) == 0
+    whole, _ = runner.run(study.load(spec), tmp_path / "whole", backend="cpu")
     same_results(xr.open_dataset(killed / "kill.nc", engine="h5netcdf").load(), whole)
     assert not list(killed.rglob("*.tmp"))
 
