@@ -242,13 +242,21 @@ def _provenance(study, backend, devices):
 
 
 def summary(ds):
-    """The end-of-study table: one line per case."""
+    """The end-of-study table: one line per computation. An axis that does not apply to a
+    row's solver (density for a mesh solver) shows "-", and the copies of that row along
+    it, which the dataset repeats so that every axis spans every solver, are not shown."""
     dims = [d for d in ds.status.dims]
     lines = [" ".join(f"{d:>11s}" for d in dims) + f" {'status':>7s} {'L1 rho':>10s} {'wall s':>9s} {'steps':>6s}"]
+    shown = set()
     for index in np.ndindex(*ds.status.shape):
         sel = {d: i for d, i in zip(dims, index)}
         row = ds.isel(sel)
-        values = " ".join(f"{str(row[d].values):>11s}" for d in dims)
+        solver = str(row["solver"].values) if "solver" in dims else "sph"
+        cells = tuple(str(row[d].values) if S.applies(d, solver) else "-" for d in dims)
+        if cells in shown:
+            continue
+        shown.add(cells)
+        values = " ".join(f"{c:>11s}" for c in cells)
         l1 = float(row["L1_rho"]) if "L1_rho" in ds else math.nan
         lines.append(f"{values} {str(row.status.values):>7s} {l1:10.3e} {float(row.wall_s):9.4f} "
                      f"{int(np.nan_to_num(row.steps.values)):6d}")

@@ -137,3 +137,14 @@ def test_bad_study_files_exit_2_and_write_nothing(tmp_path, capsys, text, field)
     err = capsys.readouterr().err.strip()
     assert field in err and len(err.splitlines()) == 1, err
     assert not out.exists()
+
+
+def test_summary_shows_each_computation_once():
+    ds = xr.open_dataset(ROOT / "reports/baselines/sod_convergence_reduced.nc", engine="h5netcdf").load()
+    rows = [line.split() for line in runner.summary(ds).splitlines()[1:]]
+    sph = [r for r in rows if r[0] == "sph"]
+    mesh = [r for r in rows if r[0] != "sph"]
+    assert len(sph) == ds.sizes["resolution"] * ds.sizes["density"]
+    assert {r[2] for r in sph} == {"summation", "continuity"}
+    # density does not apply to a mesh solver: one row per solver and resolution, shown as "-"
+    assert len(mesh) == (ds.sizes["solver"] - 1) * ds.sizes["resolution"] and {r[2] for r in mesh} == {"-"}
