@@ -67,8 +67,11 @@ def test_pressure_energy_smoothed_pressure_and_rates():
     # (self included; W(0) = 2/3, W(0.5) = 23/48, W(1) = 1/6), then
     # a_i = -sum_j m_j (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) F_ij x_ij and
     # de_i = sum_j m_j (gamma - 1)^2 e_i e_j / P_i F_ij v_ij x_ij, F = dW/dr / r
+    # (viscosity's term with zero coefficients adds exactly 0, and makes these the seed's
+    # pressure-energy terms: one compile serves both tests)
     e, v, x = np.array([1.0, 2.0, 3.0]), np.array([1.0, 0.0, -1.0]), np.array([0.0, 0.5, 1.0])
-    out = _rates(("summation-density", "momentum", "energy", "pressure-energy"), v=tuple(v), e=tuple(e))
+    out = _rates(("summation-density", "momentum", "energy", "monaghan-viscosity", "pressure-energy"),
+                 v=tuple(v), e=tuple(e), alpha=0.0, beta=0.0)
     g1 = 2.0 / 3.0
     w = {0.0: 2.0 / 3.0, 0.5: 23.0 / 48.0, 1.0: 1.0 / 6.0}
     p = [g1 * sum(0.5 * e[j] * w[abs(x[i] - x[j])] for j in range(3)) for i in range(3)]
