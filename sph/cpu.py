@@ -14,6 +14,7 @@ import numpy as np
 
 from sph.bodies import DT_MIN, FROZEN, DONE
 
+
 @numba.njit
 def _permute(a, order, tmp):
     for k in range(order.size):
