@@ -251,7 +251,7 @@ def summary(ds):
     for index in np.ndindex(*ds.status.shape):
         sel = {d: i for d, i in zip(dims, index)}
         row = ds.isel(sel)
-        solver = str(row["solver"].values) if "solver" in dims else "sph"
+        solver = str(row["solver"].values)  # every study sweeps solver (study.parse requires it)
         cells = tuple(str(row[d].values) if S.applies(d, solver) else "-" for d in dims)
         if cells in shown:
             continue

@@ -41,7 +41,7 @@ def _ptx(kernel, names, host):
 
 
 # every optional term in one variant, float32 storage in another: a variant is a
-# compile of 18-30 s on 2 cores
+# compile of 18-36 s on 2 cores
 @pytest.mark.parametrize("density,boundary,extra,precision", [
     ("summation", "buffer", [], "float64"), ("continuity", "periodic", [], "float32"),
     ("summation", "walls", ["adaptive-h", "pressure-energy", "viscosity-switch", "artificial-conductivity"],
