@@ -9,6 +9,8 @@ its argsort and the permutation of 15 arrays were 13% of the seed's time loop.
 The bodies take the particle index as uint64: a prange loop's index is unsigned inside
 its parallel loop but signed when the caller is first typed, so without the cast every
 body compiled twice per scene specification (3-5 s of its 13-17 s)."""
+import inspect
+
 import numba
 import numpy as np
 
@@ -126,6 +128,14 @@ def build(bodies):
     return evaluate, run_steps
 
 
+def _check_order(compiled, names):
+    """The compiled loops take the state positionally: a state array added or reordered in
+    the engine without them would bind the wrong arrays, silently where the types agree."""
+    params = list(inspect.signature(compiled.py_func).parameters)
+    if params != names:
+        raise RuntimeError(f"cpu backend: {compiled.py_func.__name__} takes {params}, the state is {names}")
+
+
 class CpuBackend:
     name = "cpu"
     loop = "cpu"
@@ -137,6 +147,8 @@ class CpuBackend:
             bodies["cpu"] = build(bodies)
         self._evaluate, self._run = bodies["cpu"]
         self._finish = bodies["finish"]
+        _check_order(self._evaluate, [k for k in state_names if k != "fail"])
+        _check_order(self._run, ["steps", *state_names])
 
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}
