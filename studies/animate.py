@@ -2,6 +2,7 @@
 side against the moving exact solution, as a GIF."""
 from sph import engine
 from studies import scenes
+from studies.atomic import replacing
 
 FRAMES = 40
 
@@ -55,6 +56,7 @@ def side_by_side(problem, method, backend, path, frames=FRAMES):
         return [a for a3 in artists for a in a3[:2]] + [stamp]
 
     anim = FuncAnimation(fig, draw, frames=len(artists[0][2]), blit=False)
-    anim.save(path, writer=PillowWriter(fps=8))
+    with replacing(path) as tmp:
+        anim.save(tmp, writer=PillowWriter(fps=8))
     plt.close(fig)
     return path

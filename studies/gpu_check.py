@@ -17,6 +17,7 @@ import numpy as np
 
 from sph import engine
 from studies import norms, particles, scenes
+from studies.atomic import write_text
 
 
 def _runs(scene, backend, loop, repeats=7):
@@ -126,7 +127,7 @@ def batched_throughput(cases=32):
 if __name__ == "__main__":
     outdir = Path(next((a for a in sys.argv[1:] if not a.startswith("--")), "."))
     result = {"host": platform.node(), "seed": compare_seed()}
-    (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+    write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
     for density, r in result["seed"].items():
         print(f"sod-seed {density} on {r['device']}: L1(rho) {r['l1_rho_cuda']:.4e}; steps {r['steps']}")
         for path, median in r["wall_median_s"].items():
@@ -137,15 +138,15 @@ if __name__ == "__main__":
         print("  max |cuda - cpu| / max |cpu| per field:", json.dumps(r["max_diff_over_field_max"]))
     if "--scenes" in sys.argv:
         result["scenes"] = compare_scenes()
-        (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+        write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
         for name, r in result["scenes"].items():
             print(f"{name}: steps {r['steps']}, max |cuda - cpu| / max |cpu|:", json.dumps(r["max_diff_over_field_max"]))
     if "--seed-only" in sys.argv or "--scenes" in sys.argv:
         sys.exit(0)
     result["batched"] = batched_throughput()
-    (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+    write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
     result["speed_vs_error"] = speed_vs_error()
-    (outdir / "gpu_check.json").write_text(json.dumps(result, indent=1))
+    write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
     b = result["batched"]
     print(f"batched sweep: {b['cases']} cases, one after another {b['sequential_s']:.4f} s, batched "
           f"{b['batch_s']:.4f} s, speedup {b['speedup']:.1f}x, max rel diff {b['max_rel_diff_rho']:.1e}")

@@ -15,6 +15,7 @@ import numpy as np
 import xarray as xr
 
 from studies import mesh, norms, particles, problems, scenes, study as S
+from studies.atomic import replacing
 from studies.errors import InputError, read_toml
 from studies.solution import FIELDS, make_solution, volumes, write_netcdf
 
@@ -237,6 +238,7 @@ def plot(ds, path):
                  "green: within bound, amber: above bound, red: stopped with a named failure, grey: not run; "
                  "rows: problem (resolution; bound)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)
     return path

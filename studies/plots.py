@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 
+from studies.atomic import replacing
 from studies.solution import FIELDS
 
 LABELS = {"rho": "density", "v": "velocity", "p": "pressure", "e": "internal energy"}
@@ -58,8 +59,7 @@ def profiles(runs, problem, t, window, path, title=None):
     axes[0, 0].legend(loc="best", fontsize=8)
     fig.suptitle(title or f"{problem.name} at t = {t:g} (shaded: analysis window)")
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=120)
     plt.close(fig)
-    return path
+    return Path(path)

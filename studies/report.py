@@ -13,6 +13,7 @@ import tempfile
 import xarray as xr
 
 from studies import compare as C
+from studies.atomic import write_text
 from studies.errors import InputError
 from studies.solution import write_netcdf
 
@@ -147,13 +148,6 @@ def _html(blocks, folder):
     return "\n".join(out)
 
 
-def _atomic_text(path, text):
-    with tempfile.NamedTemporaryFile("w", dir=path.parent, delete=False, suffix=".tmp") as f:
-        f.write(text)
-    Path(f.name).chmod(0o644)
-    Path(f.name).replace(path)
-
-
 def write(result, now, base, now_path, base_path, folder):
     from studies import study_plots
     folder.mkdir(parents=True, exist_ok=True)
@@ -167,6 +161,6 @@ def write(result, now, base, now_path, base_path, folder):
     figures = [(k, f"now_{k}.png", f"baseline_{k}.png") for k in kinds if (folder / f"baseline_{k}.png").exists()]
     blocks = _blocks(result, now, base, figures)
     md, page = folder / "REPORT.md", folder / "REPORT.html"
-    _atomic_text(md, _markdown(blocks))
-    _atomic_text(page, _html(blocks, folder))
+    write_text(md, _markdown(blocks))
+    write_text(page, _html(blocks, folder))
     return md, page

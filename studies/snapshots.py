@@ -5,13 +5,12 @@ leaves no half series.
 
 Written with h5py rather than meshio: meshio's XDMF time-series writer keeps one fixed
 geometry for all steps, and particles move."""
-import os
 from pathlib import Path
-import tempfile
 
 import numpy as np
 
 from sph.engine import pressure
+from studies.atomic import replacing
 
 FIELDS = ("rho", "v", "p", "e", "m", "h")
 
@@ -31,9 +30,8 @@ def write_xdmf(frames, problem, terms, out):
     out = Path(out)
     xdmf, h5 = out.with_suffix(".xdmf"), out.with_suffix(".h5")
     grids = []
-    fd, tmp_h5 = tempfile.mkstemp(dir=out.parent, suffix=".h5.tmp")
-    os.close(fd)
-    try:
+    # the inner rename comes first: a reader never finds the new XML naming the old frames
+    with replacing(xdmf) as tmp_xml, replacing(h5) as tmp_h5:
         with h5py.File(tmp_h5, "w") as f:
             for k, frame in enumerate(frames):
                 pos, fields = _frame_fields(frame, problem.gamma, terms)
@@ -60,13 +58,5 @@ def write_xdmf(frames, problem, terms, out):
         text = ('<?xml version="1.0"?>\n<Xdmf Version="3.0"><Domain>'
                 '<Grid Name="TimeSeries" GridType="Collection" CollectionType="Temporal">\n'
                 + "\n".join(grids) + "\n</Grid></Domain></Xdmf>\n")
-        fd, tmp_xml = tempfile.mkstemp(dir=out.parent, suffix=".xdmf.tmp")
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        for tmp, final in ((tmp_h5, h5), (tmp_xml, xdmf)):
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, final)
-    finally:
-        if os.path.exists(tmp_h5):
-            os.unlink(tmp_h5)
+        Path(tmp_xml).write_text(text)
     return xdmf

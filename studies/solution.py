@@ -1,12 +1,12 @@
 """Solution datasets: what every solver returns, one shape for particles and cells,
 and the one place that writes them to disk (atomically)."""
 import json
-import os
 from pathlib import Path
-import tempfile
 
 import numpy as np
 import xarray as xr
+
+from studies.atomic import replacing
 
 FIELDS = ("rho", "v", "p", "e")
 
@@ -30,18 +30,6 @@ def volumes(solution):
 
 
 def write_netcdf(dataset, path):
-    """Write a dataset to netCDF through a temporary file and a rename, so that a
-    crash leaves either the old file or the new one, never half of one."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    with replacing(path) as tmp:
         dataset.to_netcdf(tmp, engine="h5netcdf")
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; outputs are ordinary files
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return Path(path)

@@ -7,6 +7,7 @@ import numpy as np
 import xarray as xr
 
 from studies import plots, problems
+from studies.atomic import replacing
 from studies.solution import FIELDS
 
 
@@ -114,12 +115,11 @@ def profiles(ds, path, resolution=None):
 
 def _save(fig, path):
     import matplotlib.pyplot as plt
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=120)
     plt.close(fig)
-    return path
+    return Path(path)
 
 
 def plot_all(dataset_path, out_dir=None):
