@@ -5,7 +5,8 @@ and the time loop's speed on each. Prints a table, writes JSON to the folder giv
     PYTHONPATH=. python3 -m studies.gpu_check OUTDIR [--seed-only] [--scenes]
 
 --scenes adds every scene under studies/scenes (each one's own terms: adaptive h, the
-switch, conductivity, pressure-energy), CUDA against the CPU, and stops after it.
+switch, conductivity, pressure-energy), CUDA against the CPU. Without --seed-only the
+batched sweep and speed against error follow, so one call runs the whole check.
 """
 import json
 import platform
@@ -141,7 +142,7 @@ if __name__ == "__main__":
         write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
         for name, r in result["scenes"].items():
             print(f"{name}: steps {r['steps']}, max |cuda - cpu| / max |cpu|:", json.dumps(r["max_diff_over_field_max"]))
-    if "--seed-only" in sys.argv or "--scenes" in sys.argv:
+    if "--seed-only" in sys.argv:
         sys.exit(0)
     result["batched"] = batched_throughput()
     write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
