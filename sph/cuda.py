@@ -18,12 +18,16 @@ from sph.bodies import DONE, DT_MIN, FROZEN, H_ITERATIONS, PERMUTED, STATE
 
 THREADS = 128
 SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
-# scenes up to this many particles run their whole time loop in one launch: by default
-# over many blocks in a cooperative grid (k_grid_loop), a team of TEAM threads sharing
-# each particle's neighbour candidates; "block" is the one-block loop (k_block_loop),
-# one thread per particle on one SM, where sod-seed's step was the serial latency of
-# one particle's ~40 pairs (0.25 ms/step, H100)
+# Small scenes run their whole time loop in one launch: by default over many blocks in a
+# cooperative grid (k_grid_loop), a team of TEAM threads sharing each particle's
+# neighbour candidates, up to GRID_LOOP_MAX particles; "block" is the one-block loop
+# (k_block_loop), one thread per particle on one SM, up to ONE_BLOCK_MAX, where
+# sod-seed's step was the serial latency of one particle's ~40 pairs (0.25 ms/step,
+# H100). Larger scenes, or SMALL_SCENE_LOOP = "phases", launch per phase.
 ONE_BLOCK_MAX = 4096
+# the grid loop took 0.120 ms a step at 10049 particles against 0.94 launched per phase
+# (H100); block 0 alone advances and sorts, 16 particles a thread at this size
+GRID_LOOP_MAX = 16384
 SMALL_SCENE_LOOP = "grid"
 TEAM = 4 if config.ENABLE_CUDASIM else 32
 # from this many cells on, the launch-per-phase step scans the counts in tiles of
@@ -60,6 +64,15 @@ def _device(body):
         return body(*(getattr(a, "_ary", a) for a in args))
 
     return call
+
+
+def _loop_for(n):
+    """The time loop a scene of n particles runs: "grid", "block" or "phases"."""
+    if SMALL_SCENE_LOOP == "grid" and n <= GRID_LOOP_MAX:
+        return "grid"
+    if SMALL_SCENE_LOOP != "phases" and n <= ONE_BLOCK_MAX:
+        return "block"
+    return "phases"
 
 
 def _blocks(n, threads=THREADS):
@@ -616,8 +629,7 @@ class CudaBackend:
             bodies["cuda"] = _build(bodies)
         (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
          self.k_finish, self.k_block_loop, self.k_grid_loop, _) = bodies["cuda"]
-        # "grid", "block" (time loop in one launch) or "phases" (launch per phase)
-        self.loop = SMALL_SCENE_LOOP if n <= ONE_BLOCK_MAX else "phases"
+        self.loop = _loop_for(n)
         self.grid_launched = False
         dev = cuda.get_current_device()
         # a cooperative grid must be co-resident: one block of SCAN_THREADS per SM (the
@@ -703,20 +715,22 @@ class CudaBackend:
 
     def run_steps(self, steps):
         global SMALL_SCENE_LOOP
-        if self.loop != "phases":
-            s = self.s
-            args = (steps, *[s[k] for k in STATE], self.order, self.cursor, *[self.spare[k] for k in PERMUTED])
-            if self.loop == "grid":
-                try:
-                    self.k_grid_loop[self.grid_blocks, SCAN_THREADS](*args)
-                    self.grid_launched = True
-                    return
-                except Exception as err:  # at the first launch: no cudadevrt to link, no cooperative launch
-                    if self.grid_launched:
-                        raise
-                    warnings.warn(f"the cooperative-grid time loop cannot run here ({type(err).__name__}: "
-                                  f"{err}); small scenes run the one-block loop instead")
-                    self.loop = SMALL_SCENE_LOOP = "block"
+        s = self.s
+        args = (steps, *[s[k] for k in STATE], self.order, self.cursor, *[self.spare[k] for k in PERMUTED])
+        if self.loop == "grid":
+            try:
+                self.k_grid_loop[self.grid_blocks, SCAN_THREADS](*args)
+                self.grid_launched = True
+                return
+            except Exception as err:  # at the first launch: no cudadevrt to link, no cooperative launch
+                if self.grid_launched:
+                    raise
+                warnings.warn(f"the cooperative-grid time loop cannot run here ({type(err).__name__}: "
+                              f"{err}); scenes up to {ONE_BLOCK_MAX} particles run the one-block loop "
+                              f"instead, larger ones launch per phase")
+                SMALL_SCENE_LOOP = "block"
+                self.loop = _loop_for(self.n)
+        if self.loop == "block":
             self.k_block_loop[1, SCAN_THREADS](*args)
             return
         _, step = self._phases()

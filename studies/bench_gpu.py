@@ -3,7 +3,7 @@
 For a Sod-type scene (free ends, uniform h) at each particle count: the median time of
 a whole step launched per phase (CUDA events around 20 steps, after warm-up,
 repeated) and, up to GRID_LOOP_BENCH_MAX particles, of the cooperative-grid time loop
-(beyond the engine's ONE_BLOCK_MAX, to find where it stops paying), and up to
+(beyond the engine's GRID_LOOP_MAX, to find where it stops paying), and up to
 ONE_BLOCK_MAX of the one-block loop, the median time of
 each launch group of the step (an event between launches), the bytes each group must
 move (each array it touches read or written once: `BYTES`), and the floor those bytes

@@ -25,14 +25,12 @@ def _runs(scene, backend, loop, repeats=7):
     """One run and the time loops of `repeats` more, with small scenes' loop forced to
     `loop` ("grid", "block", or "phases": launch per phase)."""
     from sph import cuda
-    keep = cuda.SMALL_SCENE_LOOP, cuda.ONE_BLOCK_MAX
-    cuda.SMALL_SCENE_LOOP = loop if loop != "phases" else cuda.SMALL_SCENE_LOOP
-    cuda.ONE_BLOCK_MAX = 0 if loop == "phases" else cuda.ONE_BLOCK_MAX
+    keep, cuda.SMALL_SCENE_LOOP = cuda.SMALL_SCENE_LOOP, loop
     try:
         first = engine.run(scene, backend=backend)
         return first, [engine.run(scene, backend=backend)["wall_s"] for _ in range(repeats)]
     finally:
-        cuda.SMALL_SCENE_LOOP, cuda.ONE_BLOCK_MAX = keep
+        cuda.SMALL_SCENE_LOOP = keep
 
 
 def _field_diffs(a, b):
