@@ -7,9 +7,10 @@ Rules (each case is a point of the sweep grid present in both):
 - wall time regresses only when now > base * TIME_RATIO and now - base > TIME_FLOOR_S:
   both a ratio and an absolute margin, so the jitter of a shared 2-core machine on
   millisecond cases cannot trip it (wall_s is already a median over repeats for short
-  cases). The floor is 0.25 s because a CI run once measured a 37 ms case (median of 3)
-  above 87 ms with nothing changed; an honest slowdown of the seed study (306 steps)
-  by a millisecond a step still clears it;
+  cases). The floor is 0.4 s because CI runs once measured a 37 ms case (median of 3)
+  above 87 ms, and the seed's 85 ms summation case at 376 ms (a suite run beside
+  another on 2 cores), with nothing changed; a slowdown of the seed study (306 steps)
+  by 1.5 ms a step still clears it;
 - a case that ran (ok) in the baseline and fails now is a regression;
 - cases only in one of the two are listed as new or missing, not failures.
 """
@@ -23,7 +24,7 @@ from studies.errors import InputError
 RTOL = 0.02
 ATOL = {"norm": 1e-12, "drift": 1e-10}
 TIME_RATIO = 1.5
-TIME_FLOOR_S = 0.25
+TIME_FLOOR_S = 0.4
 DRIFTS = ("mass_drift", "momentum_drift", "energy_drift")
 
 
