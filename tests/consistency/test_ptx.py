@@ -41,12 +41,14 @@ def _ptx(kernel, names, host):
 
 
 # every optional term in one variant, float32 storage in another: a variant is a
-# compile of 18-36 s on 2 cores
-@pytest.mark.parametrize("density,boundary,extra,precision", [
-    ("summation", "buffer", [], "float64"), ("continuity", "periodic", [], "float32"),
+# compile of 30-50 s on 2 cores. The batch loop (about 40% of a variant's compile) runs
+# block_loop, which every variant compiles in the one-block kernel, on slices of the
+# concatenated cases: what it adds does not depend on the terms, so one variant compiles it.
+@pytest.mark.parametrize("density,boundary,extra,precision,batch_loop", [
+    ("summation", "buffer", [], "float64", False), ("continuity", "periodic", [], "float32", False),
     ("summation", "walls", ["adaptive-h", "pressure-energy", "viscosity-switch", "artificial-conductivity"],
-     "float64")])
-def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
+     "float64", True)])
+def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision, batch_loop):
     problem = "density-wave" if boundary == "periodic" else "sod"
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
     method["terms"] = method["terms"] + extra
@@ -67,6 +69,8 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision):
     assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "cudaCGSynchronize" not in ptx
     ptx, _ = cuda.compile_ptx(grid.py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
     assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "call.uni" in ptx and "cudaCGSynchronize" in ptx
+    if not batch_loop:
+        return
     # the batch loop: the same with offsets first and the per-case arrays stacked
     stacked = {k: np.stack([host[k]] * 2) for k in batch.PER_CASE}
     batch_types = ((typeof(1), typeof(host["keys"]), typeof(host["keys"]))

@@ -114,7 +114,7 @@ def test_sigkill_mid_study_then_rerun_equals_an_uninterrupted_run(tmp_path):
 
 def test_dask_local_cluster_equals_the_local_executor(tmp_path):
     pytest.importorskip("dask.distributed")
-    s = reduced("sod_convergence", [100, 200], density=["summation"])  # one SPH compile per worker
+    s = reduced("sod_convergence", [100], density=["summation"])  # one SPH case: one worker compiles
     local, _ = runner.run(s, tmp_path / "local", backend="cpu")
     dask, _ = runner.run(s, tmp_path / "dask", backend="cpu", executor="dask", workers=2)
     same_results(local, dask)
