@@ -6,6 +6,7 @@ control values once. Sums over neighbours are gathers in a fixed order (cells in
 particles in a cell by their previous index), so results do not depend on scheduling;
 the only atomics are counts and minima, which are order-independent."""
 import math
+import time
 import warnings
 
 import numpy as np
@@ -64,6 +65,36 @@ def _device(body):
         return body(*(getattr(a, "_ary", a) for a in args))
 
     return call
+
+
+# marks a grid-loop step can stamp per block (`k_grid_loop`'s stamps): its start, block 0's
+# sort done, then before and after each grid barrier
+GRID_MARKS = 8
+
+if config.ENABLE_CUDASIM:
+    def _globaltimer():  # the simulator runs kernels as Python
+        return time.perf_counter_ns()
+else:
+    from llvmlite import ir
+    from numba import types
+    from numba.cuda.extending import intrinsic
+
+    @intrinsic
+    def _globaltimer(typingctx):
+        """The GPU's nanosecond clock, the same on every SM (numba-cuda 0.30 has no
+        intrinsic for it)."""
+        def codegen(context, builder, sig, args):
+            return builder.asm(ir.FunctionType(ir.IntType(64), []), "mov.u64 $0, %globaltimer;", "=l", [],
+                               side_effect=True)
+        return types.int64(), codegen
+
+
+@cuda.jit(device=True)
+def _stamp(stamps, step, mark):
+    """Thread 0 of each block notes the clock at `mark` of `step`, for the first
+    stamps.shape[0] steps (none for a 0-row array)."""
+    if step < stamps.shape[0] and cuda.threadIdx.x == 0:
+        stamps[step, mark, cuda.blockIdx.x] = _globaltimer()
 
 
 def _loop_for(n):
@@ -544,12 +575,13 @@ def _build(bodies):
     def k_grid_loop(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
                     dalpha_old, omega, par, order, cursor, pid2, pos2, vel2, acc_old2, m2, h2, rho2, e2, p2, c2,
-                    de_old2, drho_old2, kind2, alpha2, dalpha_old2):
+                    de_old2, drho_old2, kind2, alpha2, dalpha_old2, stamps):
         """The whole time loop of one scene in one cooperative launch over many blocks:
         block 0 advances and sorts (as in the one-block loop), then every block takes
         its share of the particles, a team of TEAM threads per particle, for density and
         forces; one thread per particle corrects. Four grid barriers a step (three with
-        continuity density); a step's `finish` runs at the start of the next."""
+        continuity density); a step's `finish` runs at the start of the next. `stamps`
+        (steps, GRID_MARKS, blocks) takes each block's clock at the phases' edges."""
         grid = cuda.cg.this_grid()
         t, nt, b, n = cuda.threadIdx.x, cuda.blockDim.x, cuda.blockIdx.x, pid.size
         buf = cuda.shared.array((SCAN_THREADS, 3), dtype=np.float64)
@@ -557,6 +589,7 @@ def _build(bodies):
         slot, lane = b * teams + t // TEAM, t % TEAM
         per_round = cuda.gridDim.x * teams
         for step in range(steps):
+            _stamp(stamps, step, 0)
             if b == 0:
                 if step > 0 and t == 0:
                     finish(ctl, fail)
@@ -569,14 +602,18 @@ def _build(bodies):
                                dalpha_old2)
                     if t == 0:
                         ctl[DT_MIN] = math.inf
+            _stamp(stamps, step, 1)
             grid.sync()
+            _stamp(stamps, step, 2)
             if ctl[DONE] != 0.0:
                 break
             if not continuity:
                 for base in range(0, n, per_round):
                     team_density(base + slot, lane, t, buf, pos, m, h, rho, e, p, c, kind, cell_start,
                                  cell_count, grid_f, grid_i, omega, par)
+                _stamp(stamps, step, 3)
                 grid.sync()
+            _stamp(stamps, step, 4)
             mine = math.inf
             for base in range(0, n, per_round):
                 mine = min(mine, team_forces(base + slot, lane, t, buf, pos, vel, m, h, rho, e, p, c, kind,
@@ -585,12 +622,15 @@ def _build(bodies):
             least = _block_min(mine)
             if t == 0:
                 cuda.atomic.min(ctl, DT_MIN, least)
+            _stamp(stamps, step, 5)
             grid.sync()
+            _stamp(stamps, step, 6)
             for i in range(cuda.grid(1), n, cuda.gridsize(1)):
                 code = correct(i, pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old,
                                kind, ctl, alpha, dalpha, dalpha_old, par)
                 if code != 0:
                     cuda.atomic.min(fail, 0, code)
+            _stamp(stamps, step, 7)
             grid.sync()
         if b == 0 and t == 0:  # the last step's; a no-op where the run had ended
             finish(ctl, fail)
@@ -656,6 +696,7 @@ class CudaBackend:
         tiles = (ncell + SCAN_TILE - 1) // SCAN_TILE
         self.tile_sums, self.tile_offsets, self.tile_cursor = (cuda.device_array(tiles, dtype=np.int64)
                                                                for _ in range(3))
+        self.no_stamps = cuda.device_array((0, GRID_MARKS, 1), dtype=np.int64)
 
     def _phases(self):
         """The launches of one step, in order, as (name, launch) pairs: what
@@ -713,13 +754,17 @@ class CudaBackend:
             launch()
         self.k_finish[1, 1](self.s["ctl"], self.s["fail"])
 
-    def run_steps(self, steps):
+    def run_steps(self, steps, stamps=None):
+        """Advance `steps` steps (fewer where the run ends). In the grid loop, `stamps`
+        (a device array of shape (steps, GRID_MARKS, grid_blocks)) takes the clock marks."""
         global SMALL_SCENE_LOOP
         s = self.s
         args = (steps, *[s[k] for k in STATE], self.order, self.cursor, *[self.spare[k] for k in PERMUTED])
         if self.loop == "grid":
+            if stamps is None:
+                stamps = self.no_stamps
             try:
-                self.k_grid_loop[self.grid_blocks, SCAN_THREADS](*args)
+                self.k_grid_loop[self.grid_blocks, SCAN_THREADS](*args, stamps)
                 self.grid_launched = True
                 return
             except Exception as err:  # at the first launch: no cudadevrt to link, no cooperative launch
@@ -754,6 +799,16 @@ class CudaBackend:
         cuda.synchronize()
         return {name: [row[k].elapsed_time(row[k + 1]) for row in marks]
                 for k, (name, _) in enumerate(step)}
+
+    def stamp_steps(self, steps):
+        """Run `steps` steps of the grid loop with its clock marks; returns them (ns) as a
+        host array of shape (steps, GRID_MARKS, grid_blocks), zero where a step did not run."""
+        stamps = cuda.to_device(np.zeros((steps, GRID_MARKS, self.grid_blocks), dtype=np.int64))
+        if self.loop == "grid":
+            self.run_steps(steps, stamps)
+        if self.loop != "grid":  # not a grid-loop scene, or its launch fell back
+            raise RuntimeError(f"clock marks come from the grid loop; this scene runs the {self.loop!r} loop")
+        return stamps.copy_to_host()
 
     def time_steps(self, steps):
         """Milliseconds for `steps` whole steps, between two CUDA events."""

@@ -19,6 +19,7 @@ def main(threads, repeats=7):
     from sph import cuda as sph_cuda
     sph_cuda.SCAN_THREADS = threads
     sph_cuda.ONE_BLOCK_JIT = {"launch_bounds": (threads,)}
+    sph_cuda.SMALL_SCENE_LOOP = "block"
     from sph import engine
     from studies import scenes
     problem, method = scenes.method_for("sod-seed")
@@ -26,7 +27,7 @@ def main(threads, repeats=7):
     first = engine.run(scene, backend="cuda")
     walls = [engine.run(scene, backend="cuda")["wall_s"] for _ in range(repeats)]
     built = engine.compiled_bodies(scene)["cuda"]
-    k_forces, k_loop = built[2], built[-2]
+    k_forces, k_loop = built[2], built[-3]  # k_block_loop
     print(f"threads {threads:5d}  steps {first['steps']}  time loop median {statistics.median(walls) * 1e3:8.3f} ms "
           f"(min {min(walls) * 1e3:.3f}, max {max(walls) * 1e3:.3f})  per step "
           f"{statistics.median(walls) / first['steps'] * 1e6:7.1f} us  loop regs {_usage(k_loop, 'get_regs_per_thread')} "

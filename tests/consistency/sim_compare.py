@@ -87,7 +87,10 @@ def compare(name):
             _shuffle(be, scene.n)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            be.run_steps(steps)
+            if key == "cuda-grid":  # with the clock marks, so they are shown not to change the result
+                marks = be.stamp_steps(steps)[:, :, 0]  # the simulator runs the grid as one block
+            else:
+                be.run_steps(steps)
         if key == "cuda-fallback":
             fallback = {"warned": any("one-block loop" in str(w.message) for w in caught), "loop": be.loop}
             cuda.SMALL_SCENE_LOOP = "grid"  # the backend switched it for later scenes
@@ -111,6 +114,9 @@ def compare(name):
         diff["fallback"] = fallback
     if "cuda-tiled" in PATHS[name]:
         diff["tiles"] = tiles
+    if "cuda-grid" in PATHS[name]:  # continuity density has no density pass, so no mark 3
+        seq = marks[:, [k for k in range(cuda.GRID_MARKS) if k != 3 or density != "continuity"]].ravel()
+        diff["marks"] = {"filled": bool((seq > 0).all()), "ordered": bool((np.diff(seq) >= 0).all())}
     return diff
 
 

@@ -38,6 +38,11 @@ def test_cpu_and_simulated_cuda_agree(differences, case, path):
         assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])
 
 
+@pytest.mark.parametrize("case", ["wave-continuity-periodic", "walls-summation", "sod-every-term"])
+def test_grid_loop_clock_marks_are_filled_in_order(differences, case):
+    assert differences[case]["marks"] == {"filled": True, "ordered": True}
+
+
 def test_tiled_scan_spans_several_tiles(differences):
     assert differences["sod-summation"]["tiles"] >= 3  # so tile offsets are exercised
 

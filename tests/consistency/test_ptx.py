@@ -67,8 +67,11 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision, bat
     block, grid = built[-3], built[-2]
     ptx, _ = cuda.compile_ptx(block.py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
     assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "cudaCGSynchronize" not in ptx
-    ptx, _ = cuda.compile_ptx(grid.py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
+    stamps = typeof(np.zeros((0, sph_cuda.GRID_MARKS, 1), dtype=np.int64))
+    ptx, _ = cuda.compile_ptx(grid.py_func, loop_types + (stamps,), cc=(9, 0),
+                              launch_bounds=(sph_cuda.SCAN_THREADS,))
     assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "call.uni" in ptx and "cudaCGSynchronize" in ptx
+    assert "%globaltimer" in ptx
     if not batch_loop:
         return
     # the batch loop: the same with offsets first and the per-case arrays stacked
