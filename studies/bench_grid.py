@@ -8,7 +8,6 @@ writes a dataset. Run on the GPU machine:
 """
 import argparse
 import platform
-import sys
 
 import numpy as np
 import xarray as xr
@@ -16,7 +15,7 @@ import xarray as xr
 from sph import bodies as B
 from sph import engine
 from studies import scenes
-from studies.errors import InputError
+from studies.errors import InputError, script
 
 # (name, mark where it starts, mark where it ends); "sort" is block 0's alone, a "pass"
 # its slowest block, a "barrier" from the last arrival to the last departure
@@ -50,7 +49,7 @@ def measure(name, over, steps, warmup=5):
     scene = scenes.build(*scenes.method_for(name, over))
     host = engine.initial_state(scene)
     host["ctl"][B.T_END] = 1e30  # a fixed number of steps; the dt floor stays the scene's
-    be = sph_cuda.CudaBackend(engine.compiled_bodies(scene), scene.n)
+    be = engine.make_backend("cuda", scene)
     if be.loop != "grid":
         raise InputError(f"n = {scene.n}: runs the {be.loop!r} loop, not the grid loop (up to "
                          f"{sph_cuda.GRID_LOOP_MAX} particles)")
@@ -97,8 +96,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        main(sys.argv[1:])
-    except InputError as err:
-        print(f"error: {err}", file=sys.stderr)
-        sys.exit(2)
+    script(main)

@@ -1,5 +1,6 @@
 """The one error type for bad input: its message names the field and the value."""
 from pathlib import Path
+import sys
 import tomllib
 
 
@@ -18,3 +19,13 @@ def read_toml(path, what):
         return tomllib.loads(text), text
     except tomllib.TOMLDecodeError as err:
         raise InputError(f"{what} file {path}: {err}") from None
+
+
+def script(main):
+    """Run a module's main(argv) as a command: bad input (an InputError, or the engine's
+    and solvers' ValueErrors, as in the CLI) is one line on stderr, exit 2."""
+    try:
+        main(sys.argv[1:])
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)

@@ -5,11 +5,10 @@ cheapest run of each that reaches L1(rho) <= 1e-3 as a table, and the figure.
     PYTHONPATH=. python3 -m studies.perf_plots GPU_CHECK.json OUT.png
 """
 import json
-import sys
 from pathlib import Path
 
 from studies import plots
-from studies.errors import InputError
+from studies.errors import InputError, script
 from studies.study_plots import _plt, _save
 
 TARGET = 1e-3
@@ -74,8 +73,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        main(sys.argv[1:])
-    except InputError as err:
-        print(f"error: {err}", file=sys.stderr)
-        sys.exit(2)
+    script(main)
