@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from studies import mesh, norms, particles, problems, scenes, study as S
-from studies.atomic import replacing
+from studies import mesh, norms, particles, plots, problems, scenes, study as S
 from studies.errors import InputError, read_toml
 from studies.solution import FIELDS, make_solution, volumes, write_netcdf
 
@@ -217,9 +216,7 @@ def _short(message):
 def plot(ds, path):
     """The grid: green within the bound, amber above it, red failed, each cell
     labelled with its relative L1(rho) or the failure's short name."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = plots.pyplot()
     from matplotlib.colors import ListedColormap
     code = np.vectorize(STATUSES.index)(ds.status.values)
     np_, nm = code.shape
@@ -237,8 +234,4 @@ def plot(ds, path):
     ax.set_title("Stability matrix: relative L1(rho) over the window\n"
                  "green: within bound, amber: above bound, red: stopped with a named failure, grey: not run; "
                  "rows: problem (resolution; bound)", fontsize=9)
-    fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    return path
+    return plots.save(fig, path, dpi=110)

@@ -9,7 +9,6 @@ from pathlib import Path
 
 from studies import plots
 from studies.errors import InputError, script
-from studies.study_plots import _plt, _save
 
 TARGET = 1e-3
 
@@ -43,11 +42,11 @@ def cheapest(lines, target=TARGET):
 
 
 def figure(data, path):
-    plt = _plt()
+    plt = plots.pyplot()
     device = data["seed"]["summation"]["device"]
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     for k, ((solver, backend), pts) in enumerate(series(data["speed_vs_error"]).items()):
-        res, err, wall = zip(*pts)
+        _, err, wall = zip(*pts)
         style = "o-" if backend == "cuda" else "s--"
         ax.loglog(wall, err, style, ms=4, color=plots.COLOURS[k % len(plots.COLOURS)], label=f"{solver} ({backend})")
         for n, e, w in pts:
@@ -58,7 +57,7 @@ def figure(data, path):
     ax.set_title(f"classic Sod, t = 0.2: error against cost\n{device}; cpu: the card host's CPU", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return plots.save(fig, path)
 
 
 def main(argv):

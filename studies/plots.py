@@ -31,12 +31,26 @@ def _range(shown, exact):
             max(top, min(float(finite.max()), top + span)))
 
 
-def profiles(runs, problem, t, window, path, title=None):
-    """`runs` maps a legend label to (x, {field: values})."""
+def pyplot():
+    """matplotlib's pyplot on the file-only backend (no display on a CI or GPU machine)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    return plt
 
+
+def save(fig, path, dpi=120):
+    """Lay the figure out, write it atomically, close it; returns the path."""
+    fig.tight_layout()
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=dpi)
+    pyplot().close(fig)
+    return Path(path)
+
+
+def profiles(runs, problem, t, window, path, title=None):
+    """`runs` maps a legend label to (x, {field: values})."""
+    plt = pyplot()
     lo, hi = problem.domain
     x = np.linspace(lo, hi, 4001)
     exact = problem.exact(x, t)
@@ -58,8 +72,4 @@ def profiles(runs, problem, t, window, path, title=None):
         ax.set_xlabel("x")
     axes[0, 0].legend(loc="best", fontsize=8)
     fig.suptitle(title or f"{problem.name} at t = {t:g} (shaded: analysis window)")
-    fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return save(fig, path)

@@ -7,15 +7,7 @@ import numpy as np
 import xarray as xr
 
 from studies import plots, problems
-from studies.atomic import replacing
 from studies.solution import FIELDS
-
-
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
 
 
 def lines(ds):
@@ -56,7 +48,7 @@ def fit_order(resolution, error):
 
 
 def convergence(ds, path, metric="L1_rho"):
-    plt = _plt()
+    plt = plots.pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     res = ds.resolution.values
     for k, (label, sel) in enumerate(lines(ds)):
@@ -69,11 +61,11 @@ def convergence(ds, path, metric="L1_rho"):
     ax.set_title(f"{ds.attrs['study']}: convergence ({ds.attrs['problem']})")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return plots.save(fig, path)
 
 
 def pareto(ds, path, metric="L1_rho"):
-    plt = _plt()
+    plt = plots.pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     for k, (label, sel) in enumerate(lines(ds)):
         err = ds[metric].sel(sel).values
@@ -87,7 +79,7 @@ def pareto(ds, path, metric="L1_rho"):
     ax.set_title(f"{ds.attrs['study']}: error against cost")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return plots.save(fig, path)
 
 
 def profile(ds, index):
@@ -111,15 +103,6 @@ def profiles(ds, path, resolution=None):
     return plots.profiles(runs, problem, problem.t_end, tuple(ds.attrs["window"]), path,
                           title=f"{ds.attrs['study']}: profiles at resolution {res}, t = {problem.t_end:g} "
                                 "(shaded: window)")
-
-
-def _save(fig, path):
-    import matplotlib.pyplot as plt
-    fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    return Path(path)
 
 
 def plot_all(dataset_path, out_dir=None):
