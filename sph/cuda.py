@@ -53,6 +53,16 @@ KERNEL_ARGS = {
 ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS,)}
 
 
+def resources(kernel):
+    """Registers and local (spilled) bytes per thread of a compiled kernel, the most over
+    its compiled signatures; {} under the simulator, which compiles nothing."""
+    if config.ENABLE_CUDASIM or not kernel.overloads:
+        return {}
+    return {name: max(value.values()) if isinstance(value, dict) else value
+            for name, value in (("registers", kernel.get_regs_per_thread()),
+                                ("local_bytes", kernel.get_local_mem_per_thread()))}
+
+
 def _device(body):
     """A body as the kernels call it. Under the simulator kernels are Python and hand
     the bodies wrapped arrays, so the body (a numba function) gets the numpy arrays
@@ -803,11 +813,12 @@ class CudaBackend:
     def stamp_steps(self, steps):
         """Run `steps` steps of the grid loop with its clock marks; returns them (ns) as a
         host array of shape (steps, GRID_MARKS, grid_blocks), zero where a step did not run."""
-        stamps = cuda.to_device(np.zeros((steps, GRID_MARKS, self.grid_blocks), dtype=np.int64))
-        if self.loop == "grid":
-            self.run_steps(steps, stamps)
-        if self.loop != "grid":  # not a grid-loop scene, or its launch fell back
+        if self.loop != "grid":
             raise RuntimeError(f"clock marks come from the grid loop; this scene runs the {self.loop!r} loop")
+        stamps = cuda.to_device(np.zeros((steps, GRID_MARKS, self.grid_blocks), dtype=np.int64))
+        self.run_steps(steps, stamps)
+        if self.loop != "grid":  # its first launch fell back
+            raise RuntimeError("the grid loop could not launch here; no clock marks")
         return stamps.copy_to_host()
 
     def time_steps(self, steps):

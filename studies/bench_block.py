@@ -10,11 +10,6 @@ import statistics
 import sys
 
 
-def _usage(kernel, what):
-    value = getattr(kernel, what)()
-    return max(value.values()) if isinstance(value, dict) else value
-
-
 def main(threads, repeats=7):
     from sph import cuda as sph_cuda
     sph_cuda.SCAN_THREADS = threads
@@ -27,12 +22,12 @@ def main(threads, repeats=7):
     first = engine.run(scene, backend="cuda")
     walls = [engine.run(scene, backend="cuda")["wall_s"] for _ in range(repeats)]
     built = engine.compiled_bodies(scene)["cuda"]
-    k_forces, k_loop = built[2], built[-3]  # k_block_loop
+    loop, forces = sph_cuda.resources(built[-3]), sph_cuda.resources(built[2])  # k_block_loop, k_forces
     print(f"threads {threads:5d}  steps {first['steps']}  time loop median {statistics.median(walls) * 1e3:8.3f} ms "
           f"(min {min(walls) * 1e3:.3f}, max {max(walls) * 1e3:.3f})  per step "
-          f"{statistics.median(walls) / first['steps'] * 1e6:7.1f} us  loop regs {_usage(k_loop, 'get_regs_per_thread')} "
-          f"local {_usage(k_loop, 'get_local_mem_per_thread')} B  | forces kernel regs "
-          f"{_usage(k_forces, 'get_regs_per_thread') if k_forces.overloads else '-'}  {first['device']}", flush=True)
+          f"{statistics.median(walls) / first['steps'] * 1e6:7.1f} us  loop regs {loop['registers']} "
+          f"local {loop['local_bytes']} B  | forces kernel regs {forces.get('registers', '-')}  {first['device']}",
+          flush=True)
 
 
 if __name__ == "__main__":

@@ -60,8 +60,9 @@ def measure(name, over, steps, warmup=5):
     ctl, fail = be.control()
     if fail[0] != B.NO_FAIL or ctl[B.DONE] != 0.0:
         raise RuntimeError(f"{name}: the stamped run stopped (fail code {fail[0]}); its marks are void")
+    use = sph_cuda.resources(be.k_grid_loop)
     return {"case": f"{name} n={scene.n}", "particles": scene.n, "blocks": be.grid_blocks, "device": be.device,
-            **split(marks)}
+            "registers": use.get("registers", -1), "local_bytes": use.get("local_bytes", -1), **split(marks)}
 
 
 def dataset(rows, steps):
@@ -69,7 +70,10 @@ def dataset(rows, steps):
     return xr.Dataset(
         {"us_median": (("case", "phase"), np.array([[r[p] for p in names] for r in rows])),
          "particles": ("case", np.array([r["particles"] for r in rows])),
-         "blocks": ("case", np.array([r["blocks"] for r in rows]))},
+         "blocks": ("case", np.array([r["blocks"] for r in rows])),
+         # per thread of the grid loop's kernel; -1 under the simulator, which compiles nothing
+         "registers": ("case", np.array([r["registers"] for r in rows])),
+         "local_bytes": ("case", np.array([r["local_bytes"] for r in rows]))},
         coords={"case": [r["case"] for r in rows], "phase": names},
         attrs={"device": rows[0]["device"], "host": platform.node(), "steps": steps,
                "statistic": "median over the steps of the grid loop's clock marks (%globaltimer), us"})
@@ -87,9 +91,10 @@ def main(argv):
     rows = [measure(name, over, args.steps) for name, over in cases]
     ds = dataset(rows, args.steps)
     print(f"grid loop on {ds.attrs['device']}: median over {args.steps} steps, us")
-    print(f"{'case':16s} {'blocks':>6s} " + " ".join(f"{p:>12s}" for p in ds.phase.values))
+    print(f"{'case':16s} {'blocks':>6s} {'regs':>4s} {'spill B':>7s} " + " ".join(f"{p:>12s}" for p in ds.phase.values))
     for r, row in zip(rows, ds.us_median.values):
-        print(f"{r['case']:16s} {r['blocks']:6d} " + " ".join(f"{v:12.2f}" for v in row))
+        print(f"{r['case']:16s} {r['blocks']:6d} {r['registers']:4d} {r['local_bytes']:7d} "
+              + " ".join(f"{v:12.2f}" for v in row))
     if args.out:
         from studies.solution import write_netcdf
         print(f"wrote {write_netcdf(ds, args.out)}")

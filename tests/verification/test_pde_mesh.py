@@ -8,14 +8,17 @@ from studies import mesh, norms, problems
 
 def test_pde_second_order_and_agrees_with_muscl_on_the_density_wave():
     problem = problems.load("density-wave")
-    cells = [64, 128, 256]
+    # two resolutions: each py-pde run compiles its own stepper (10-18 s); measured L1
+    # 1.28e-3 and 3.21e-4 (order 2.00), 8.0e-5 at 256 cells
+    cells = [64, 128]
     sols = [mesh.run_reference(problem, "pde", n) for n in cells]
     errs = [norms.errors(s, problem)["L1"]["rho"] for s in sols]
-    order = -np.polyfit(np.log(cells), np.log(errs), 1)[0]
+    order = np.log2(errs[0] / errs[1])
     assert order >= 1.9, errs
-    muscl = mesh.run_reference(problem, "muscl", 256)
-    # both are within their own discretisation errors (about 1e-4) of the exact solution
-    assert np.max(np.abs(sols[-1].rho.values - muscl.rho.values)) < 5e-4
+    muscl = mesh.run_reference(problem, "muscl", 128)
+    # both are within their own discretisation errors (max 9.1e-4 apart measured at 128
+    # cells, 3.1e-4 at 256: second order) of the exact solution
+    assert np.max(np.abs(sols[-1].rho.values - muscl.rho.values)) < 1.5e-3
 
 
 def test_pde_cannot_serve_at_shocks():
