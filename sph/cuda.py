@@ -6,6 +6,7 @@ control values once. Sums over neighbours are gathers in a fixed order (cells in
 particles in a cell by their previous index), so results do not depend on scheduling;
 the only atomics are counts and minima, which are order-independent."""
 import math
+import re
 import time
 import warnings
 
@@ -55,12 +56,21 @@ ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS
 
 def resources(kernel):
     """Registers and local (spilled) bytes per thread of a compiled kernel, the most over
-    its compiled signatures; {} under the simulator, which compiles nothing."""
+    its compiled signatures, and its machine instructions (-1 where the image has no
+    nvdisasm); {} under the simulator, which compiles nothing."""
     if config.ENABLE_CUDASIM or not kernel.overloads:
         return {}
-    return {name: max(value.values()) if isinstance(value, dict) else value
-            for name, value in (("registers", kernel.get_regs_per_thread()),
-                                ("local_bytes", kernel.get_local_mem_per_thread()))}
+    out = {name: max(value.values()) if isinstance(value, dict) else value
+           for name, value in (("registers", kernel.get_regs_per_thread()),
+                               ("local_bytes", kernel.get_local_mem_per_thread()))}
+    try:
+        sass = kernel.inspect_sass()
+    except Exception:  # nvdisasm missing: its error type varies with numba-cuda's version
+        out["instructions"] = -1
+    else:
+        texts = sass.values() if isinstance(sass, dict) else [sass]
+        out["instructions"] = max(len(re.findall(r"/\*[0-9a-f]{4,}\*/", text)) for text in texts)
+    return out
 
 
 def _device(body):

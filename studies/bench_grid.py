@@ -62,7 +62,7 @@ def measure(name, over, steps, warmup=5):
         raise RuntimeError(f"{name}: the stamped run stopped (fail code {fail[0]}); its marks are void")
     use = sph_cuda.resources(be.k_grid_loop)
     return {"case": f"{name} n={scene.n}", "particles": scene.n, "blocks": be.grid_blocks, "device": be.device,
-            "registers": use.get("registers", -1), "local_bytes": use.get("local_bytes", -1), **split(marks)}
+            **{k: use.get(k, -1) for k in ("registers", "local_bytes", "instructions")}, **split(marks)}
 
 
 def dataset(rows, steps):
@@ -71,9 +71,11 @@ def dataset(rows, steps):
         {"us_median": (("case", "phase"), np.array([[r[p] for p in names] for r in rows])),
          "particles": ("case", np.array([r["particles"] for r in rows])),
          "blocks": ("case", np.array([r["blocks"] for r in rows])),
-         # per thread of the grid loop's kernel; -1 under the simulator, which compiles nothing
+         # of the grid loop's kernel, per thread; -1 under the simulator, which compiles nothing
+         # (instructions: also where nvdisasm is missing)
          "registers": ("case", np.array([r["registers"] for r in rows])),
-         "local_bytes": ("case", np.array([r["local_bytes"] for r in rows]))},
+         "local_bytes": ("case", np.array([r["local_bytes"] for r in rows])),
+         "instructions": ("case", np.array([r["instructions"] for r in rows]))},
         coords={"case": [r["case"] for r in rows], "phase": names},
         attrs={"device": rows[0]["device"], "host": platform.node(), "steps": steps,
                "statistic": "median over the steps of the grid loop's clock marks (%globaltimer), us"})
@@ -91,9 +93,9 @@ def main(argv):
     rows = [measure(name, over, args.steps) for name, over in cases]
     ds = dataset(rows, args.steps)
     print(f"grid loop on {ds.attrs['device']}: median over {args.steps} steps, us")
-    print(f"{'case':16s} {'blocks':>6s} {'regs':>4s} {'spill B':>7s} " + " ".join(f"{p:>12s}" for p in ds.phase.values))
+    print(f"{'case':16s} {'blocks':>6s} {'regs':>4s} {'spill B':>7s} {'instr':>6s} " + " ".join(f"{p:>12s}" for p in ds.phase.values))
     for r, row in zip(rows, ds.us_median.values):
-        print(f"{r['case']:16s} {r['blocks']:6d} {r['registers']:4d} {r['local_bytes']:7d} "
+        print(f"{r['case']:16s} {r['blocks']:6d} {r['registers']:4d} {r['local_bytes']:7d} {r['instructions']:6d} "
               + " ".join(f"{v:12.2f}" for v in row))
     if args.out:
         from studies.solution import write_netcdf
