@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The next card batch, most wanted first (each step under its own timeout, so a short
+# lease still brings back the first ones). Run from the repo root; writes to $OUT. The
+# candidate (branch warp-sync) goes along as .next, made beforehand with
+#   rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
+# and the run names carry [".whl", ".next"].
+python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
+export PYTHONPATH=/tmp/site:.
+nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
+git rev-parse HEAD > $OUT/commit.txt 2>&1
+# the grid loop's step split at HEAD, then with the candidate's warp barriers in the team sums
+(time timeout 150 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1
+# where the grid loop's warps stall: one launch of 50 steps on sod-seed
+timeout 100 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip 1 --launch-count 1 \
+  --section SpeedOfLight --section WarpStateStats --section SchedulerStats --section InstructionStats \
+  --section LaunchStats --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio' \
+  python3 -m studies.bench_grid --n --steps 50 > $OUT/ncu_grid.txt 2>&1
+# classic Sod at 6400 and 12800 particles, now in the grid loop (L1 9.049e-4, 7.651e-4)
+for n in 6400 12800; do timeout 60 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done
+# CUDA against the CPU twin, seed and every scene
+(time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
