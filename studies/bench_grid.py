@@ -56,6 +56,8 @@ def measure(name, over, steps, warmup=5):
     be.load(host)
     be.init()
     be.run_steps(warmup)
+    if be.loop != "grid":  # its first launch fell back (the warning above says why)
+        raise SystemExit(f"error: the grid loop cannot launch on this machine ({be.device}); no clock marks")
     marks = be.stamp_steps(steps)
     ctl, fail = be.control()
     if fail[0] != B.NO_FAIL or ctl[B.DONE] != 0.0:
