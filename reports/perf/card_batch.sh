@@ -3,7 +3,7 @@
 # lease still brings back the first ones). Run from the repo root; writes to $OUT. The
 # candidate (branch warp-sync) goes along as .next, made beforehand with
 #   rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
-# and the run names carry [".whl", ".next"].
+# and the run names carry [".whl", ".next"] (and ".next2", main with SCAN_THREADS = 256).
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
 export PYTHONPATH=/tmp/site:.
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
@@ -11,6 +11,8 @@ git rev-parse HEAD > $OUT/commit.txt 2>&1
 # the grid loop's step split at HEAD, then with the candidate's warp barriers in the team sums
 (time timeout 150 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1
+# a 256-thread grid loop (255 registers, no spills, against 64 and 452 B of spill stores at 1024)
+(cd .next2 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next2.nc) > $OUT/grid_next2.log 2>&1
 # the candidate must give main's grid-loop results bit for bit
 timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_main.nc > $OUT/seed_main.log 2>&1
 (cd .next && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_next.nc) > $OUT/seed_next.log 2>&1
