@@ -3,7 +3,8 @@
 # lease still brings back the first ones). Run from the repo root; writes to $OUT. The
 # candidate (branch warp-sync) goes along as .next, made beforehand with
 #   rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
-# and the run names carry [".whl", ".next"] (and ".next2", main with SCAN_THREADS = 256).
+# and the run names carry [".whl", ".next"] (and ".next2", main with SCAN_THREADS = 256;
+# ".next3", branch unsigned-index).
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
 export PYTHONPATH=/tmp/site:.
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
@@ -22,6 +23,9 @@ timeout 100 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip
   --section SpeedOfLight --section WarpStateStats --section SchedulerStats --section InstructionStats \
   --section LaunchStats --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio' \
   python3 -m studies.bench_grid --n --steps 50 > $OUT/ncu_grid.txt 2>&1
+# unsigned neighbour indices in the pair loops (branch unsigned-index, as .next3): the step split at 1e6 and 1e7
+timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
+(cd .next3 && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_next3.nc) > $OUT/split_next3.log 2>&1
 # what holds k_density and k_forces at 1e6 particles (launched per phase): pipes, stalls, cache
 timeout 120 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 20 --launch-count 2 \
   --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
