@@ -168,20 +168,21 @@ def make_bodies(dim, kernel, terms, boundary):
                 first = start + (lane - seen) % lanes
                 seen += count
                 for j in range(first, start + count, lanes):
-                    r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
+                    u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                    r0, r1, r2 = separation(i, u, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    length = hi if adaptive else 0.5 * (hi + h[j])
+                    length = hi if adaptive else 0.5 * (hi + h[u])
                     if d2 < (SUPPORT * length) ** 2:
                         r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
                         wij = w(r, length)
-                        rs += m[j] * wij
+                        rs += m[u] * wij
                         if pressure_energy:
-                            ys += m[j] * e[j] * wij
+                            ys += m[u] * e[u] * wij
                         if adaptive:
                             dwdh = -(dim * wij + r * dwdr(r, length)) / length
-                            drs += m[j] * dwdh
+                            drs += m[u] * dwdh
                             if pressure_energy:
-                                dys += m[j] * e[j] * dwdh
+                                dys += m[u] * e[u] * dwdh
         return rs, drs, ys, dys
 
     @numba.njit(inline="always")
@@ -274,59 +275,60 @@ def make_bodies(dim, kernel, terms, boundary):
                 first = start + (lane - seen) % lanes
                 seen += count
                 for j in range(first, start + count, lanes):
+                    u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
                     if j == i and mirror == 0:
                         continue
-                    r0, r1, r2 = separation(i, j, pos, grid_f, mirror)
+                    r0, r1, r2 = separation(i, u, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    hij = 0.5 * (hi + h[j])
-                    reach = max(hi, h[j]) if adaptive else hij
+                    hij = 0.5 * (hi + h[u])
+                    reach = max(hi, h[u]) if adaptive else hij
                     if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
                         continue
                     r = abs(r0) if dim == 1 else math.sqrt(d2)
                     inv_r = 1.0 / r  # one FP64 division, where three used to be
                     if adaptive:
                         fi = dwdr(r, hi) * inv_r
-                        fj = dwdr(r, h[j]) * inv_r
+                        fj = dwdr(r, h[u]) * inv_r
                         f = 0.5 * (fi + fj)
                     else:
                         f = dwdr(r, hij) * inv_r  # grad_i W = f * (x_i - x_j)
-                    vj0 = -vel[0, j] if mirror != 0 else vel[0, j]
+                    vj0 = -vel[0, u] if mirror != 0 else vel[0, u]
                     v0 = vel[0, i] - vj0
-                    v1 = vel[1, i] - vel[1, j] if dim > 1 else 0.0
-                    v2 = vel[2, i] - vel[2, j] if dim > 2 else 0.0
+                    v1 = vel[1, i] - vel[1, u] if dim > 1 else 0.0
+                    v2 = vel[2, i] - vel[2, u] if dim > 2 else 0.0
                     vr = v0 * r0 + v1 * r1 + v2 * r2
                     if switch:  # beta scales with alpha, as Morris & Monaghan take it
-                        aij = 0.5 * (ai + alpha_p[j])
-                        pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, aij, beta * aij / alpha, eps)
+                        aij = 0.5 * (ai + alpha_p[u])
+                        pij = visc(vr, d2, ci, c[u], rhoi, rho[u], hij, aij, beta * aij / alpha, eps)
                     else:
-                        pij = visc(vr, d2, ci, c[j], rhoi, rho[j], hij, alpha, beta, eps)
+                        pij = visc(vr, d2, ci, c[u], rhoi, rho[u], hij, alpha, beta, eps)
                     if adaptive and pressure_energy:
-                        pe = gm2 * ei * e[j]
-                        gi = pe * (1.0 - omega[i] / e[j]) * inv_pi * fi
-                        coef = m[j] * (gi + pe * (1.0 - omega[j] / ei) / p[j] * fj + pij * f)
-                        dei += m[j] * (gi + 0.5 * pij * f) * vr
+                        pe = gm2 * ei * e[u]
+                        gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
+                        coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / p[u] * fj + pij * f)
+                        dei += m[u] * (gi + 0.5 * pij * f) * vr
                     elif adaptive:
-                        grj = p[j] / (rho[j] * rho[j] * omega[j])
-                        coef = m[j] * (gri * fi + grj * fj + pij * f)
-                        dei += m[j] * (gri * fi + 0.5 * pij * f) * vr
+                        grj = p[u] / (rho[u] * rho[u] * omega[u])
+                        coef = m[u] * (gri * fi + grj * fj + pij * f)
+                        dei += m[u] * (gri * fi + 0.5 * pij * f) * vr
                     elif pressure_energy:
-                        pe = gm2 * ei * e[j]
-                        coef = m[j] * (pe * (inv_pi + 1.0 / p[j]) + pij) * f
-                        dei += m[j] * (pe * inv_pi + 0.5 * pij) * f * vr
+                        pe = gm2 * ei * e[u]
+                        coef = m[u] * (pe * (inv_pi + 1.0 / p[u]) + pij) * f
+                        dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
                     else:
-                        coef = m[j] * (pri + p[j] / (rho[j] * rho[j]) + pij) * f
+                        coef = m[u] * (pri + p[u] / (rho[u] * rho[u]) + pij) * f
                         dei += 0.5 * coef * vr
                     a0 -= coef * r0
                     a1 -= coef * r1
                     a2 -= coef * r2
                     if conductivity:
-                        dei += m[j] * physics.price_conductivity(ei, e[j], pi, p[j], rhoi, rho[j],
+                        dei += m[u] * physics.price_conductivity(ei, e[u], pi, p[u], rhoi, rho[u],
                                                                  alpha_u) * f * r
                     if divergence:
-                        divi += m[j] * f * vr
+                        divi += m[u] * f * vr
                     if diffusion:
-                        drhoi += delta * hij * (ci + c[j]) * m[j] / rho[j] * (rhoi - rho[j]) * f
-                    vsig = max(vsig, physics.signal_velocity(ci, c[j], vr * inv_r))
+                        drhoi += delta * hij * (ci + c[u]) * m[u] / rho[u] * (rhoi - rho[u]) * f
+                    vsig = max(vsig, physics.signal_velocity(ci, c[u], vr * inv_r))
         return a0, a1, a2, dei, drhoi, divi, vsig
 
     @numba.njit(inline="always")
