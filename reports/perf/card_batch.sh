@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The next card batch, most wanted first (each step under its own timeout, so a short
-# lease still brings back the first ones). Run from the repo root; writes to $OUT. The
-# candidate (branch warp-sync) goes along as .next, made beforehand with
-#   rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
-# and the run names carry [".whl", ".next"] (and ".next2", main with SCAN_THREADS = 256;
-# ".next3", branch unsigned-index).
+# lease still brings back the first ones). Run from the repo root; writes to $OUT. Two
+# copies go along, made beforehand and named in the run's carry with ".whl":
+#   .next  the candidate, branch warp-sync:
+#          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
+#   .prev  main before the unsigned-index merge (a08c5f6), the same way
+# The 256-thread grid loop is made here, from this tree.
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
 export PYTHONPATH=/tmp/site:.
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
@@ -12,8 +13,11 @@ git rev-parse HEAD > $OUT/commit.txt 2>&1
 # the grid loop's step split at HEAD, then with the candidate's warp barriers in the team sums
 (time timeout 150 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1
-# a 256-thread grid loop (255 registers, no spills, against 64 and 452 B of spill stores at 1024)
-(cd .next2 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next2.nc) > $OUT/grid_next2.log 2>&1
+# a 256-thread grid loop (static: 255 registers and no spills, against 64 and 452 B of spill stores)
+rm -rf /tmp/next2 && mkdir /tmp/next2 && cp -r sph studies /tmp/next2
+sed -i 's/^SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024 /SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 256 /' /tmp/next2/sph/cuda.py
+grep -c "else 256 " /tmp/next2/sph/cuda.py > $OUT/next2_patched.txt
+(cd /tmp/next2 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next2.nc) > $OUT/grid_next2.log 2>&1
 # the candidate must give main's grid-loop results bit for bit
 timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_main.nc > $OUT/seed_main.log 2>&1
 (cd .next && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_next.nc) > $OUT/seed_next.log 2>&1
@@ -23,9 +27,9 @@ timeout 100 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip
   --section SpeedOfLight --section WarpStateStats --section SchedulerStats --section InstructionStats \
   --section LaunchStats --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio' \
   python3 -m studies.bench_grid --n --steps 50 > $OUT/ncu_grid.txt 2>&1
-# unsigned neighbour indices in the pair loops (branch unsigned-index, as .next3): the step split at 1e6 and 1e7
+# unsigned neighbour indices in the pair loops (HEAD) against main before them (.prev): the step split at 1e6 and 1e7
 timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
-(cd .next3 && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_next3.nc) > $OUT/split_next3.log 2>&1
+(cd .prev && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_prev.nc) > $OUT/split_prev.log 2>&1
 # what holds k_density and k_forces at 1e6 particles (launched per phase): pipes, stalls, cache
 timeout 120 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 20 --launch-count 2 \
   --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
