@@ -36,8 +36,8 @@ def text_bytes(cubin, kernel):
 
 def loops(sass, kernel):
     """(first, last, length) of each loop in the kernel's own code of an nvdisasm
-    listing, by instruction number: a branch back to a label at or before it closes one
-    (not the one-instruction self-branch every kernel ends with, after its EXIT)."""
+    listing, by instruction number: a branch back to a label before it closes one (a
+    branch to itself is not one: every kernel ends with that trap, after its EXIT)."""
     labels, body, inside = {}, [], False
     for line in sass.splitlines():
         section = re.match(r"\s*\.text\.(\S+):", line)
