@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The next card batch, most wanted first (each step under its own timeout, so a short
-# lease still brings back the first ones). Run from the repo root; writes to $OUT. Two
+# The next card batch in two calls of under 600 s each, most wanted first: `card_batch.sh 1`
+# (CUDA against the CPU twin, the unsigned-index split, the grid loop), then `card_batch.sh 2`
+# (the candidates, ncu, classic Sod). Each step has its own timeout, so a short lease still
+# brings back the first ones. Run from the repo root; writes to $OUT. Two
 # copies go along, made beforehand and named in the run's carry with ".whl":
 #   .next  the candidate, branch warp-sync:
 #          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
@@ -10,8 +12,18 @@ python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .
 export PYTHONPATH=/tmp/site:.
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
 git rev-parse HEAD > $OUT/commit.txt 2>&1
-# the grid loop's step split at HEAD, then with the candidate's warp barriers in the team sums
+case "${1:-1}" in
+1)
+# CUDA against the CPU twin, seed and every scene
+(time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
+# unsigned neighbour indices in the pair loops (HEAD) against main before them (.prev): the step split at 1e6 and 1e7
+timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
+(cd .prev && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_prev.nc) > $OUT/split_prev.log 2>&1
+# the grid loop's step split at HEAD
 (time timeout 150 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
+;;
+2)
+# the grid loop with the candidate's warp barriers in the team sums
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1
 # a 256-thread grid loop (static: 255 registers and no spills, against 64 and 452 B of spill stores)
 rm -rf /tmp/next2 && mkdir /tmp/next2 && cp -r sph studies /tmp/next2
@@ -27,16 +39,14 @@ timeout 100 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip
   --section SpeedOfLight --section WarpStateStats --section SchedulerStats --section InstructionStats \
   --section LaunchStats --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio' \
   python3 -m studies.bench_grid --n --steps 50 > $OUT/ncu_grid.txt 2>&1
-# unsigned neighbour indices in the pair loops (HEAD) against main before them (.prev): the step split at 1e6 and 1e7
-timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
-(cd .prev && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_prev.nc) > $OUT/split_prev.log 2>&1
 # what holds k_density and k_forces at 1e6 particles (launched per phase): pipes, stalls, cache
-timeout 120 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 20 --launch-count 2 \
+timeout 100 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 20 --launch-count 2 \
   --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
   --section WarpStateStats --section InstructionStats --section Occupancy --section LaunchStats \
   --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio,regex:sm__inst_executed_pipe_.*_per_cycle_active\.ratio' \
   python3 -m studies.cli bench --backend cuda --repeats 1 --split-n 1e6 > $OUT/ncu_pairs.txt 2>&1
 # classic Sod at 6400 and 12800 particles, now in the grid loop (L1 9.049e-4, 7.651e-4)
-for n in 6400 12800; do timeout 60 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done
-# CUDA against the CPU twin, seed and every scene
-(time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
+for n in 6400 12800; do timeout 50 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done
+;;
+*) echo "card_batch.sh: part must be 1 or 2, not '$1'" >&2; exit 2 ;;
+esac
