@@ -154,6 +154,7 @@ def make_bodies(dim, kernel, terms, boundary):
         drs = 0.0
         ys = 0.0
         dys = 0.0
+        xi = 1.0 / hi
         seen = 0
         for img in range(images(i, pos, h, grid_f) if walls else 1):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
@@ -174,12 +175,13 @@ def make_bodies(dim, kernel, terms, boundary):
                     length = hi if adaptive else 0.5 * (hi + h[u])
                     if d2 < (SUPPORT * length) ** 2:
                         r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
-                        wij = w(r, length)
+                        x = xi if adaptive else 1.0 / length
+                        wij = w(r, x)
                         rs += m[u] * wij
                         if pressure_energy:
                             ys += m[u] * e[u] * wij
                         if adaptive:
-                            dwdh = -(dim * wij + r * dwdr(r, length)) / length
+                            dwdh = -(dim * wij + r * dwdr(r, x)) * x
                             drs += m[u] * dwdh
                             if pressure_energy:
                                 dys += m[u] * e[u] * dwdh
@@ -253,6 +255,7 @@ def make_bodies(dim, kernel, terms, boundary):
         # with pressure-energy omega holds A_i, zero where P is uniform, and gri is unused
         gri = pri / omega[i] if adaptive and not pressure_energy else pri
         inv_pi = 1.0 / pi
+        xi = 1.0 / hi
         a0 = 0.0
         a1 = 0.0
         a2 = 0.0
@@ -285,13 +288,16 @@ def make_bodies(dim, kernel, terms, boundary):
                     if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
                         continue
                     r = abs(r0) if dim == 1 else math.sqrt(d2)
-                    inv_r = 1.0 / r  # one FP64 division, where three used to be
+                    # 1 / r and 1 / h_j (adaptive) or 1 / h_ij from one FP64 reciprocal
+                    hr = h[u] if adaptive else hij
+                    inv = 1.0 / (r * hr)
+                    inv_r = hr * inv
                     if adaptive:
-                        fi = dwdr(r, hi) * inv_r
-                        fj = dwdr(r, h[u]) * inv_r
+                        fi = dwdr(r, xi) * inv_r
+                        fj = dwdr(r, r * inv) * inv_r
                         f = 0.5 * (fi + fj)
                     else:
-                        f = dwdr(r, hij) * inv_r  # grad_i W = f * (x_i - x_j)
+                        f = dwdr(r, r * inv) * inv_r  # grad_i W = f * (x_i - x_j)
                     vj0 = -vel[0, u] if mirror != 0 else vel[0, u]
                     v0 = vel[0, i] - vj0
                     v1 = vel[1, i] - vel[1, u] if dim > 1 else 0.0

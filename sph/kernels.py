@@ -1,5 +1,6 @@
-"""Smoothing kernels W(r, h) and dW/dr with compact support 2h, normalised in 1, 2 and
-3 dimensions. Plain numba functions: callable from njit code and CUDA kernels alike."""
+"""Smoothing kernels W(r, h) and dW/dr with compact support 2h, normalised in 1, 2 and 3
+dimensions, called with x = 1 / h. Plain numba functions: callable from njit code and
+CUDA kernels alike."""
 import math
 
 import numba
@@ -15,27 +16,28 @@ KERNELS = tuple(_SIGMA)
 
 
 def make_kernel(name, dim):
-    """(w, dwdr) for kernel `name` in `dim` dimensions; each takes (r, h)."""
+    """(w, dwdr) for kernel `name` in `dim` dimensions; each takes (r, x) with x = 1 / h,
+    so that a caller that needs 1 / r too can have both from one FP64 reciprocal (a
+    reciprocal is some twelve instructions on the GPU; see bodies.force_sums)."""
     if name not in _SIGMA:
         raise ValueError(f"kernel = {name!r}: must be one of {', '.join(KERNELS)}")
     if dim not in (1, 2, 3):
         raise ValueError(f"dim = {dim!r}: must be 1, 2 or 3")
     sigma = _SIGMA[name][dim - 1]
 
-    # h ** dim with a float exponent compiles to the GPU's accurate pow (a call of some
+    # h ** -dim with a float exponent compiles to the GPU's accurate pow (a call of some
     # hundred FP64 instructions per pair); powers of 1 / h by multiplication instead
     @numba.njit(inline="always")
-    def inv_pow(h, k):
-        x = 1.0 / h
+    def power(x, k):
         y = x
         for _ in range(k - 1):
             y *= x
-        return x, y
+        return y
 
     if name == "cubic":
         @numba.njit(inline="always")
-        def w(r, h):
-            x, xd = inv_pow(h, dim)
+        def w(r, x):
+            xd = power(x, dim)
             q = r * x
             norm = sigma * xd
             if q < 1.0:
@@ -46,8 +48,8 @@ def make_kernel(name, dim):
             return 0.0
 
         @numba.njit(inline="always")
-        def dwdr(r, h):
-            x, xd = inv_pow(h, dim + 1)
+        def dwdr(r, x):
+            xd = power(x, dim + 1)
             q = r * x
             norm = sigma * xd
             if q < 1.0:
@@ -59,8 +61,7 @@ def make_kernel(name, dim):
     elif dim == 1:
         # Wendland C2 for 1D: (1 - q/2)^3 (1 + 3q/2)
         @numba.njit(inline="always")
-        def w(r, h):
-            x = 1.0 / h
+        def w(r, x):
             q = r * x
             if q >= 2.0:
                 return 0.0
@@ -68,8 +69,7 @@ def make_kernel(name, dim):
             return sigma * x * t * t * t * (1.0 + 1.5 * q)
 
         @numba.njit(inline="always")
-        def dwdr(r, h):
-            x = 1.0 / h
+        def dwdr(r, x):
             q = r * x
             if q >= 2.0:
                 return 0.0
@@ -78,8 +78,8 @@ def make_kernel(name, dim):
     else:
         # Wendland C2 for 2D and 3D: (1 - q/2)^4 (1 + 2q)
         @numba.njit(inline="always")
-        def w(r, h):
-            x, xd = inv_pow(h, dim)
+        def w(r, x):
+            xd = power(x, dim)
             q = r * x
             if q >= 2.0:
                 return 0.0
@@ -87,8 +87,8 @@ def make_kernel(name, dim):
             return sigma * xd * t * t * t * t * (1.0 + 2.0 * q)
 
         @numba.njit(inline="always")
-        def dwdr(r, h):
-            x, xd = inv_pow(h, dim + 1)
+        def dwdr(r, x):
+            xd = power(x, dim + 1)
             q = r * x
             if q >= 2.0:
                 return 0.0

@@ -21,8 +21,12 @@ def monaghan_viscosity(vr, r2, ci, cj, rhoi, rhoj, h, alpha, beta, eps):
     eps h^2 keeps mu finite at small separation."""
     if vr >= 0.0:
         return 0.0
-    mu = h * vr / (r2 + eps * h * h)
-    return (-alpha * 0.5 * (ci + cj) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj))
+    # mu = h vr / d and the division by rho_ij from one FP64 reciprocal, q = 1 / (d rho_ij)
+    d = r2 + eps * h * h
+    rho_ij = 0.5 * (rhoi + rhoj)
+    q = 1.0 / (d * rho_ij)
+    mu = h * vr * rho_ij * q
+    return (beta * mu - alpha * 0.5 * (ci + cj)) * mu * d * q
 
 
 @numba.njit(inline="always")

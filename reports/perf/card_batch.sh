@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The next card batch in two calls of under 600 s each, most wanted first: `card_batch.sh 1`
-# (CUDA against the CPU twin, the unsigned-index split, the grid loop), then `card_batch.sh 2`
-# (the candidates, ncu, classic Sod). Each step has its own timeout, so a short lease still
-# brings back the first ones. Run from the repo root; writes to $OUT. Two
+# (CUDA against the CPU twin, the pair-loop changes' step split), then `card_batch.sh 2`
+# (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so a short lease still
+# brings back the first ones. Run from the repo root; writes to $OUT. Three
 # copies go along, made beforehand and named in the run's carry with ".whl":
 #   .next  the candidate, branch warp-sync:
 #          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
-#   .prev  main before the unsigned-index merge (a08c5f6), the same way
+#   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
+#   .base  main before the unsigned-index merge (a08c5f6), the same way
 # The 256-thread grid loop is made here, from this tree.
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
 export PYTHONPATH=/tmp/site:.
@@ -16,13 +17,16 @@ case "${1:-1}" in
 1)
 # CUDA against the CPU twin, seed and every scene
 (time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
-# unsigned neighbour indices in the pair loops (HEAD) against main before them (.prev): the step split at 1e6 and 1e7
-timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
-(cd .prev && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_prev.nc) > $OUT/split_prev.log 2>&1
-# the grid loop's step split at HEAD
-(time timeout 150 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
+# the step split at 1e6 and 1e7: HEAD (two reciprocals fewer a pair), .prev (unsigned
+# neighbour indices only), .base (before both), one after the other in the same call
+timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
+for v in prev base; do
+  (cd .$v && PYTHONPATH=/tmp/site:. timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_$v.nc) > $OUT/split_$v.log 2>&1
+done
 ;;
 2)
+# the grid loop's step split at HEAD
+(time timeout 100 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
 # the grid loop with the candidate's warp barriers in the team sums
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1
 # a 256-thread grid loop (static: 255 registers and no spills, against 64 and 452 B of spill stores)
@@ -40,7 +44,7 @@ timeout 100 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip
   --section LaunchStats --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio' \
   python3 -m studies.bench_grid --n --steps 50 > $OUT/ncu_grid.txt 2>&1
 # what holds k_density and k_forces at 1e6 particles (launched per phase): pipes, stalls, cache
-timeout 100 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 20 --launch-count 2 \
+timeout 90 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 20 --launch-count 2 \
   --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
   --section WarpStateStats --section InstructionStats --section Occupancy --section LaunchStats \
   --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio,regex:sm__inst_executed_pipe_.*_per_cycle_active\.ratio' \
