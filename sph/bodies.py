@@ -166,10 +166,11 @@ def make_bodies(dim, kernel, terms, boundary):
                     continue
                 start = cell_start[cell]
                 count = cell_count[cell]
-                first = start + (lane - seen) % lanes
+                j = start + (lane - seen) % lanes
                 seen += count
-                for j in range(first, start + count, lanes):
+                while j < start + count:  # range() with a run-time step keeps a signed trip count too
                     u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                    j += lanes
                     r0, r1, r2 = separation(i, u, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
                     length = hi if adaptive else 0.5 * (hi + h[u])
@@ -275,11 +276,13 @@ def make_bodies(dim, kernel, terms, boundary):
                     continue
                 start = cell_start[cell]
                 count = cell_count[cell]
-                first = start + (lane - seen) % lanes
+                j = start + (lane - seen) % lanes
                 seen += count
-                for j in range(first, start + count, lanes):
+                while j < start + count:  # range() with a run-time step keeps a signed trip count too
                     u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
-                    if j == i and mirror == 0:
+                    itself = j == i and mirror == 0
+                    j += lanes
+                    if itself:
                         continue
                     r0, r1, r2 = separation(i, u, pos, grid_f, mirror)
                     d2 = r0 * r0 + r1 * r1 + r2 * r2
@@ -325,8 +328,10 @@ def make_bodies(dim, kernel, terms, boundary):
                         coef = m[u] * (pri + p[u] / (rho[u] * rho[u]) + pij) * f
                         dei += 0.5 * coef * vr
                     a0 -= coef * r0
-                    a1 -= coef * r1
-                    a2 -= coef * r2
+                    if dim > 1:  # r1 = 0 is no zero to the compiler: 0 * inf is NaN
+                        a1 -= coef * r1
+                    if dim > 2:
+                        a2 -= coef * r2
                     if conductivity:
                         dei += m[u] * physics.price_conductivity(ei, e[u], pi, p[u], rhoi, rho[u],
                                                                  alpha_u) * f * r
@@ -334,7 +339,8 @@ def make_bodies(dim, kernel, terms, boundary):
                         divi += m[u] * f * vr
                     if diffusion:
                         drhoi += delta * hij * (ci + c[u]) * m[u] / rho[u] * (rhoi - rho[u]) * f
-                    vsig = max(vsig, physics.signal_velocity(ci, c[u], vr * inv_r))
+                    s = physics.signal_velocity(ci, c[u], vr * inv_r)
+                    vsig = s if s > vsig else vsig  # max() orders NaNs too, some eight instructions
         return a0, a1, a2, dei, drhoi, divi, vsig
 
     @numba.njit(inline="always")
