@@ -38,7 +38,7 @@ def no_viscosity(vr, r2, ci, cj, rhoi, rhoj, h, alpha, beta, eps):
 def signal_velocity(ci, cj, w):
     """Monaghan (1997): c_i + c_j - 3 w_ij, with w_ij = v_ij . r_ij / |r_ij| (negative
     for an approaching pair)."""
-    return ci + cj - 3.0 * (w if w < 0.0 else 0.0)
+    return ci + cj - 3.0 * min(w, 0.0)
 
 
 @numba.njit(inline="always")
