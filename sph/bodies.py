@@ -168,7 +168,8 @@ def make_bodies(dim, kernel, terms, boundary):
                 count = cell_count[cell]
                 j = start + (lane - seen) % lanes
                 seen += count
-                while j < start + count:  # not range(): with a run-time step it keeps a signed trip count beside j
+                # not range(): with a run-time step it keeps a signed trip count beside j
+                while j < start + count:
                     u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
                     j += lanes
                     r0, r1, r2 = separation(i, u, pos, grid_f, mirror)
@@ -278,7 +279,8 @@ def make_bodies(dim, kernel, terms, boundary):
                 count = cell_count[cell]
                 j = start + (lane - seen) % lanes
                 seen += count
-                while j < start + count:  # not range(): with a run-time step it keeps a signed trip count beside j
+                # not range(): with a run-time step it keeps a signed trip count beside j
+                while j < start + count:
                     u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
                     itself = j == i and mirror == 0
                     j += lanes
