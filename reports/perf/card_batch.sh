@@ -20,7 +20,7 @@ case "${1:-1}" in
 # the step split at 1e6 and 1e7: HEAD (two reciprocals fewer a pair), .prev (unsigned
 # neighbour indices only), .base (before both), one after the other in the same call
 timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
-for v in prev base; do
+for v in base prev; do
   (cd .$v && PYTHONPATH=/tmp/site:. timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e6 1e7 --out $OUT/split_$v.nc) > $OUT/split_$v.log 2>&1
 done
 ;;
