@@ -48,9 +48,14 @@ def figure(data, path):
     for k, ((solver, backend), pts) in enumerate(series(data["speed_vs_error"]).items()):
         _, err, wall = zip(*pts)
         style = "o-" if backend == "cuda" else "s--"
-        ax.loglog(wall, err, style, ms=4, color=plots.COLOURS[k % len(plots.COLOURS)], label=f"{solver} ({backend})")
+        colour = plots.COLOURS[k % len(plots.COLOURS)]
+        ax.loglog(wall, err, style, ms=4, color=colour, label=f"{solver} ({backend})")
+        # resolutions upper right of the CUDA points and lower left of the CPU ones, clear of
+        # the falling lines: where a CPU line crosses its CUDA twin the labels met
+        offset, align = ((3, 2), "left") if backend == "cuda" else ((-3, -8), "right")
         for n, e, w in pts:
-            ax.annotate(str(n), (w, e), fontsize=6, alpha=0.6, xytext=(3, 2), textcoords="offset points")
+            ax.annotate(str(n), (w, e), fontsize=6, color=colour, xytext=offset, textcoords="offset points",
+                        ha=align)
     ax.axhline(TARGET, color="k", lw=0.8, ls=":", label=f"L1 = {TARGET:g}")
     ax.set_xlabel("time loop wall seconds (each run's second, JIT excluded)")
     ax.set_ylabel("L1(rho) on the window")
