@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The next card batch in two calls of under 600 s each, most wanted first: `card_batch.sh 1`
 # (CUDA against the CPU twin, the pair-loop changes' step split), then `card_batch.sh 2`
-# (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so a short lease still
-# brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from the repo root; writes to $OUT. Three
-# copies go along, made beforehand and named in the run's carry with ".whl":
+# (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so
+# a short lease still brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from
+# the repo root; writes to $OUT. Three copies go along, made beforehand and named in the run's carry with ".whl":
 #   .next  the candidate, branch warp-sync:
 #          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
@@ -17,7 +17,7 @@ case "${1:-1}" in
 1)
 # CUDA against the CPU twin, seed and every scene
 (time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
-# the step split at 1e6 and 1e7: HEAD (two reciprocals fewer a pair), .prev (unsigned
+# the step split at 1e6 and 1e7: HEAD (session 16's pair-loop cuts), .prev (unsigned
 # neighbour indices only), .base (before both), one after the other in the same call
 timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${SPLIT_N:-1e6 1e7} --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
 for v in base prev; do
