@@ -45,7 +45,7 @@ def run_batch(scenes, check_every=64):
         be.load(engine.initial_state(s))
         be.init()
         inits.append(be.fetch(B.STATE))
-    kernel = bodies["cuda"][-1]
+    kernel = bodies["cuda"]["k_batch_loop"]
     compile_s = time.perf_counter() - start
     offsets = np.cumsum([0] + [s.n for s in scenes]).astype(np.int64)
     cell_offsets = np.cumsum([0] + [h["cell_count"].size for h in inits]).astype(np.int64)

@@ -676,7 +676,9 @@ def _build(bodies):
                    acc_old2[:, lo:hi], m2[lo:hi], h2[lo:hi], rho2[lo:hi], e2[lo:hi], p2[lo:hi], c2[lo:hi],
                    de_old2[lo:hi], drho_old2[lo:hi], kind2[lo:hi], alpha2[lo:hi], dalpha_old2[lo:hi])
 
-    return k_keys, k_density, k_forces, k_advance, k_correct, k_finish, k_block_loop, k_grid_loop, k_batch_loop
+    return {"k_keys": k_keys, "k_density": k_density, "k_forces": k_forces, "k_advance": k_advance,
+            "k_correct": k_correct, "k_finish": k_finish, "k_block_loop": k_block_loop,
+            "k_grid_loop": k_grid_loop, "k_batch_loop": k_batch_loop}
 
 
 class CudaBackend:
@@ -687,8 +689,7 @@ class CudaBackend:
         self.continuity = bodies["continuity"]
         if "cuda" not in bodies:  # compiled once per scene specification, reused by later runs
             bodies["cuda"] = _build(bodies)
-        (self.k_keys, self.k_density, self.k_forces, self.k_advance, self.k_correct,
-         self.k_finish, self.k_block_loop, self.k_grid_loop, _) = bodies["cuda"]
+        vars(self).update(bodies["cuda"])  # self.k_keys ... self.k_grid_loop, by name
         self.loop = _loop_for(n)
         self.grid_launched = False
         dev = cuda.get_current_device()

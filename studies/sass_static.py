@@ -35,9 +35,12 @@ def text_bytes(cubin, kernel):
 
 
 def loops(sass, kernel):
-    """(first, last, length) of each loop in the kernel's own code of an nvdisasm
-    listing, by instruction number: a branch back to a label before it closes one (a
-    branch to itself is not one: every kernel ends with that trap, after its EXIT)."""
+    """(first, last, length, reciprocals) of each loop in the kernel's own code of an
+    nvdisasm listing, by instruction number: a branch back to a label before it closes
+    one (a branch to itself is not one: every kernel ends with that trap, after its
+    EXIT; a loop whose body `continue`s to a second label shows once per back edge, the
+    shorter being its body). reciprocals counts the FP64 ones (MUFU.RCP64H) in the loop:
+    where each candidate takes a known number, it tells how many an unrolled loop does."""
     labels, body, inside = {}, [], False
     for line in sass.splitlines():
         section = re.match(r"\s*\.text\.(\S+):", line)
@@ -54,8 +57,9 @@ def loops(sass, kernel):
     found = []
     for k, op in enumerate(body):
         target = re.search(r"BRA\s+(?:[^`]*`\()?(\.L_x_\d+)", op)
-        if target and labels.get(target.group(1), k) < k:
-            found.append((labels[target.group(1)], k, k - labels[target.group(1)] + 1))
+        first = labels.get(target.group(1), k) if target else k
+        if first < k:
+            found.append((first, k, k - first + 1, sum("MUFU.RCP64H" in o for o in body[first:k + 1])))
     return found
 
 
@@ -94,7 +98,7 @@ def report(scene_name="sod-seed", overrides=None):
             info, cubin = _assemble(ptx, workdir, name)
             if nvdisasm and name in ("k_density", "k_forces"):
                 sass = subprocess.run([nvdisasm, "-c", cubin], capture_output=True, text=True, check=True).stdout
-                info["loops"] = [n for _, _, n in loops(sass, name)]
+                info["loops"] = [(n, rcp) for _, _, n, rcp in loops(sass, name)]
             out[name] = info
     return out
 
@@ -104,10 +108,12 @@ def main(argv):
     name = argv.pop(0) if argv and "=" not in argv[0] else "sod-seed"
     result = report(name, parse_set(argv) if argv else None)
     print(f"{name}: sm_90, ptxas -O3 (static counts; SASS instructions of each kernel's own code)")
-    print(f"{'kernel':14s} {'regs':>5s} {'stack B':>8s} {'spill st':>9s} {'spill ld':>9s} {'instr':>6s}  loops")
+    print(f"{'kernel':14s} {'regs':>5s} {'stack B':>8s} {'spill st':>9s} {'spill ld':>9s} {'instr':>6s}  "
+          "loops: instructions/FP64 reciprocals")
     for kernel, r in result.items():
+        sizes = " ".join(f"{n}/{rcp}" for n, rcp in r.get("loops", [])) or "-"
         print(f"{kernel:14s} {r['registers']:5d} {r['stack']:8d} {r['spill_stores']:9d} {r['spill_loads']:9d} "
-              f"{r['instructions']:6d}  {' '.join(map(str, r.get('loops', []))) or '-'}")
+              f"{r['instructions']:6d}  {sizes}")
 
 
 if __name__ == "__main__":

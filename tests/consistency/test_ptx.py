@@ -6,15 +6,13 @@ test supplies one (9.0) in its place."""
 import re
 import types
 
-import numpy as np
-
 import numba.cuda.dispatcher as dispatcher
 import pytest
 from numba import config, cuda, typeof
 
 from sph import cuda as sph_cuda
-from sph import batch, engine
-from studies import scenes
+from sph import engine
+from studies import ptx_ops, scenes
 
 pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
 
@@ -53,35 +51,19 @@ def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision, bat
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
     method["terms"] = method["terms"] + extra
     scene = scenes.build(prob, scenes.with_density(method, density))
-    host = engine.initial_state(scene)
-    built = sph_cuda._build(engine.compiled_bodies(scene))
-    kernels = dict(zip(ARGS, built))
-    for name, names in ARGS.items():
-        ptx = _ptx(kernels[name], names, host)
-        if name in ("k_density", "k_forces"):  # no function call per pair (h ** 1.0 once was libdevice's pow)
-            assert not re.search(r"^\s*call", ptx, re.M), name
-    # the one-block and cooperative-grid loops: steps, the state, order and cursor, the spares
-    loop_types = ((typeof(1),) + tuple(typeof(host[k]) for k in sph_cuda.STATE)
-                  + (typeof(host["keys"]), typeof(host["cell_start"]))
-                  + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
-    block, grid = built[-3], built[-2]
-    ptx, _ = cuda.compile_ptx(block.py_func, loop_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
-    assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "cudaCGSynchronize" not in ptx
-    stamps = typeof(np.zeros((0, sph_cuda.GRID_MARKS, 1), dtype=np.int64))
-    ptx, _ = cuda.compile_ptx(grid.py_func, loop_types + (stamps,), cc=(9, 0),
-                              launch_bounds=(sph_cuda.SCAN_THREADS,))
-    assert ".maxntid 1024" in ptx and "bar.sync" in ptx and "call.uni" in ptx and "cudaCGSynchronize" in ptx
-    assert "%globaltimer" in ptx
-    if not batch_loop:
-        return
-    # the batch loop: the same with offsets first and the per-case arrays stacked
-    stacked = {k: np.stack([host[k]] * 2) for k in batch.PER_CASE}
-    batch_types = ((typeof(1), typeof(host["keys"]), typeof(host["keys"]))
-                   + tuple(typeof(stacked.get(k, host[k])) for k in sph_cuda.STATE)
-                   + (typeof(host["keys"]), typeof(host["cell_start"]))
-                   + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
-    ptx, _ = cuda.compile_ptx(built[-1].py_func, batch_types, cc=(9, 0), launch_bounds=(sph_cuda.SCAN_THREADS,))
-    assert ".maxntid 1024" in ptx and "%ctaid.x" in ptx
+    names = list(ARGS) + ["k_block_loop", "k_grid_loop"] + (["k_batch_loop"] if batch_loop else [])
+    ptx = ptx_ops.kernels_ptx(scene, names)
+    for name in names:
+        assert ".target sm_90" in ptx[name] and ".entry" in ptx[name], name
+    for name in ("k_density", "k_forces"):  # no function call per pair (h ** 1.0 once was libdevice's pow)
+        assert not re.search(r"^\s*call", ptx[name], re.M), name
+    # the one-block and cooperative-grid loops, and the batch loop (all cases' blocks)
+    block, grid = ptx["k_block_loop"], ptx["k_grid_loop"]
+    assert ".maxntid 1024" in block and "bar.sync" in block and "cudaCGSynchronize" not in block
+    assert ".maxntid 1024" in grid and "bar.sync" in grid and "call.uni" in grid and "cudaCGSynchronize" in grid
+    assert "%globaltimer" in grid
+    if batch_loop:
+        assert ".maxntid 1024" in ptx["k_batch_loop"] and "%ctaid.x" in ptx["k_batch_loop"]
 
 
 @pytest.mark.parametrize("precision", ["float64", "float32"])

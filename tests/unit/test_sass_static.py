@@ -16,7 +16,7 @@ LISTING = """
 .L_x_1:
         /*0010*/                   IADD3 R2, R2, 0x1, RZ ;
 .L_x_2:
-        /*0020*/                   DADD R4, R4, R6 ;
+        /*0020*/                   MUFU.RCP64H R5, R7 ;
         /*0030*/                   ISETP.NE.AND P0, PT, R2, R3, PT ;
         /*0040*/               @P0 BRA `(.L_x_2) ;
         /*0050*/                   DMUL R4, R4, R6 ;
@@ -30,9 +30,9 @@ LISTING = """
 
 
 def test_loops_are_the_backward_branches():
-    # the inner loop is instructions 2-4, the outer 1-6; the forward branch to .L_x_3, the
-    # closing self-branch and the other function's code are none
-    assert sass_static.loops(LISTING, "k_forces") == [(2, 4, 3), (1, 6, 6)]
+    # the inner loop is instructions 2-4, the outer 1-6, one reciprocal in both; the forward
+    # branch to .L_x_3, the closing self-branch and the other function's code are none
+    assert sass_static.loops(LISTING, "k_forces") == [(2, 4, 3, 1), (1, 6, 6, 1)]
 
 
 def _chain(name, adds, version="8.0"):
