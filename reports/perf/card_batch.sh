@@ -26,7 +26,7 @@ done
 ;;
 2)
 # the grid loop's step split at HEAD
-(time timeout 100 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
+(time timeout 80 python3 -m studies.bench_grid --n 4000 10000 16000 --out $OUT/grid.nc) > $OUT/grid.log 2>&1
 # the grid loop with the candidate's warp barriers in the team sums
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1
 # a 256-thread grid loop (static: 255 registers and no spills, against 64 and 452 B of spill stores)
@@ -39,7 +39,7 @@ timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_ma
 (cd .next && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_next.nc) > $OUT/seed_next.log 2>&1
 python3 -c "import sys, xarray as xr; a, b = (xr.open_dataset(f, engine='h5netcdf') for f in sys.argv[1:]); print('seed main vs candidate, max |diff|:', {k: float(abs(a[k] - b[k]).max()) for k in ('rho', 'v', 'e', 'h')}, 'steps', a.attrs['steps'], b.attrs['steps'], 'loop', a.attrs['loop'], b.attrs['loop'])" $OUT/seed_main.nc $OUT/seed_next.nc > $OUT/seed_ab.txt 2>&1
 # where the grid loop's warps stall: one launch of 50 steps on sod-seed
-timeout 100 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip 1 --launch-count 1 \
+timeout 90 ncu --clock-control none --kernel-name regex:grid_loop --launch-skip 1 --launch-count 1 \
   --section SpeedOfLight --section WarpStateStats --section SchedulerStats --section InstructionStats \
   --section LaunchStats --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio' \
   python3 -m studies.bench_grid --n --steps 50 > $OUT/ncu_grid.txt 2>&1
@@ -50,7 +50,7 @@ timeout 90 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --l
   --metrics 'regex:smsp__average_warps_issue_stalled_.*_per_issue_active\.ratio,regex:sm__inst_executed_pipe_.*_per_cycle_active\.ratio' \
   python3 -m studies.cli bench --backend cuda --repeats 1 --split-n 1e6 > $OUT/ncu_pairs.txt 2>&1
 # classic Sod at 6400 and 12800 particles, now in the grid loop (L1 9.049e-4, 7.651e-4)
-for n in 6400 12800; do timeout 50 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done
+for n in 6400 12800; do timeout 45 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done
 ;;
 *) echo "card_batch.sh: part must be 1 or 2, not '$1'" >&2; exit 2 ;;
 esac
