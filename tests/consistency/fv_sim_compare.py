@@ -7,6 +7,7 @@ import numpy as np
 
 from reference import finite_volume, finite_volume_cuda
 from studies import problems
+import sim_yield
 
 CASES = {"sod-muscl": ("sod", "muscl", "mc", ("transmissive",) * 2),
          "toro-3-godunov": ("toro-3", "godunov", "mc", ("transmissive",) * 2),
@@ -28,4 +29,5 @@ def compare(name, cells=16):
 
 
 if __name__ == "__main__":
+    sim_yield.install()
     print(json.dumps({name: compare(name) for name in CASES}))
