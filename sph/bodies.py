@@ -293,16 +293,20 @@ def make_bodies(dim, kernel, terms, boundary):
                     if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
                         continue
                     r = abs(r0) if dim == 1 else math.sqrt(d2)
-                    # 1 / r and 1 / h_j (adaptive) or 1 / h_ij from one FP64 reciprocal
+                    # 1 / r, 1 / h_j (adaptive) or 1 / h_ij, and 1 / rho_j from one FP64 reciprocal
+                    rhoj = rho[u]
                     hr = h[u] if adaptive else hij
-                    inv = 1.0 / (r * hr)
-                    inv_r = hr * inv
+                    rh = r * hr
+                    inv = 1.0 / (rh * rhoj)
+                    inv_rh = rhoj * inv
+                    inv_r = hr * inv_rh
+                    inv_rhoj = rh * inv
                     if adaptive:
                         fi = dwdr(r, xi) * inv_r
-                        fj = dwdr(r, r * inv) * inv_r
+                        fj = dwdr(r, r * inv_rh) * inv_r
                         f = 0.5 * (fi + fj)
                     else:
-                        f = dwdr(r, r * inv) * inv_r  # grad_i W = f * (x_i - x_j)
+                        f = dwdr(r, r * inv_rh) * inv_r  # grad_i W = f * (x_i - x_j)
                     vj0 = -vel[0, u] if mirror != 0 else vel[0, u]
                     v0 = vel[0, i] - vj0
                     v1 = vel[1, i] - vel[1, u] if dim > 1 else 0.0
@@ -310,16 +314,16 @@ def make_bodies(dim, kernel, terms, boundary):
                     vr = v0 * r0 + v1 * r1 + v2 * r2
                     if switch:  # beta scales with alpha, as Morris & Monaghan take it
                         aij = 0.5 * (ai + alpha_p[u])
-                        pij = visc(vr, d2, ci, c[u], rhoi, rho[u], hij, aij, beta * aij / alpha, eps)
+                        pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
                     else:
-                        pij = visc(vr, d2, ci, c[u], rhoi, rho[u], hij, alpha, beta, eps)
+                        pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, alpha, beta, eps)
                     if adaptive and pressure_energy:
                         pe = gm2 * ei * e[u]
                         gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
                         coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / p[u] * fj + pij * f)
                         dei += m[u] * (gi + 0.5 * pij * f) * vr
                     elif adaptive:
-                        grj = p[u] / (rho[u] * rho[u] * omega[u])
+                        grj = p[u] * inv_rhoj * inv_rhoj / omega[u]
                         coef = m[u] * (gri * fi + grj * fj + pij * f)
                         dei += m[u] * (gri * fi + 0.5 * pij * f) * vr
                     elif pressure_energy:
@@ -327,7 +331,7 @@ def make_bodies(dim, kernel, terms, boundary):
                         coef = m[u] * (pe * (inv_pi + 1.0 / p[u]) + pij) * f
                         dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
                     else:
-                        coef = m[u] * (pri + p[u] / (rho[u] * rho[u]) + pij) * f
+                        coef = m[u] * (pri + p[u] * inv_rhoj * inv_rhoj + pij) * f
                         dei += 0.5 * coef * vr
                     a0 -= coef * r0
                     if dim > 1:  # r1 = 0 is no zero to the compiler: 0 * inf is NaN
@@ -335,12 +339,12 @@ def make_bodies(dim, kernel, terms, boundary):
                     if dim > 2:
                         a2 -= coef * r2
                     if conductivity:
-                        dei += m[u] * physics.price_conductivity(ei, e[u], pi, p[u], rhoi, rho[u],
+                        dei += m[u] * physics.price_conductivity(ei, e[u], pi, p[u], rhoi, rhoj,
                                                                  alpha_u) * f * r
                     if divergence:
                         divi += m[u] * f * vr
                     if diffusion:
-                        drhoi += delta * hij * (ci + c[u]) * m[u] / rho[u] * (rhoi - rho[u]) * f
+                        drhoi += delta * hij * (ci + c[u]) * m[u] * inv_rhoj * (rhoi - rhoj) * f
                     s = physics.signal_velocity(ci, c[u], vr * inv_r)
                     vsig = s if s > vsig else vsig  # max() orders NaNs too, some eight instructions
         return a0, a1, a2, dei, drhoi, divi, vsig
