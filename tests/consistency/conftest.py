@@ -1,8 +1,9 @@
-import simulated
+import background
 
 
 def pytest_collection_finish(session):
     for item in session.items:
-        script = getattr(item.module, "SIM_SCRIPT", None)
-        if script:
-            simulated.launch(script)
+        for attr, simulator in (("SIM_SCRIPT", True), ("PTX_SCRIPT", False)):
+            script = getattr(item.module, attr, None)
+            if script:
+                background.launch(script, simulator)

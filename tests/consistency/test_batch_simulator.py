@@ -3,7 +3,7 @@ kernel give the same numbers (1e-12) and step counts as each run alone in the on
 loop, and that loop agrees with the CPU; under numba's simulator, in a separate process."""
 
 import pytest
-import simulated
+import background
 
 from sph import batch, engine
 from studies import scenes
@@ -14,7 +14,7 @@ SIM_SCRIPT = "batch_sim_compare.py"  # started by conftest when collection ends
 
 @pytest.fixture(scope="module")
 def result():
-    return simulated.result(SIM_SCRIPT)
+    return background.result(SIM_SCRIPT)
 
 
 def test_batched_cases_match_lone_runs(result):

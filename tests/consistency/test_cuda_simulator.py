@@ -4,7 +4,7 @@ process (the simulator must be enabled before numba is imported, and the PTX tes
 it off)."""
 
 import pytest
-import simulated
+import background
 
 
 SIM_SCRIPT = "sim_compare.py"  # started by conftest when collection ends
@@ -12,7 +12,7 @@ SIM_SCRIPT = "sim_compare.py"  # started by conftest when collection ends
 
 @pytest.fixture(scope="module")
 def differences():
-    return simulated.result(SIM_SCRIPT)
+    return background.result(SIM_SCRIPT)
 
 
 CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),

@@ -4,7 +4,7 @@ every kernel compiles to PTX for sm_90."""
 
 import numpy as np
 import pytest
-import simulated
+import background
 from numba import config, cuda, typeof
 
 
@@ -13,7 +13,7 @@ SIM_SCRIPT = "fv_sim_compare.py"  # started by conftest when collection ends
 
 @pytest.fixture(scope="module")
 def differences():
-    return simulated.result(SIM_SCRIPT)
+    return background.result(SIM_SCRIPT)
 
 
 @pytest.mark.parametrize("case", ["sod-muscl", "toro-3-godunov", "sod-muscl-walls"])

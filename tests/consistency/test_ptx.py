@@ -2,17 +2,20 @@
 boundaries: this catches what the simulator lets through (it runs kernels as Python).
 
 No GPU here: device functions ask the current device for its compute capability, so the
-test supplies one (9.0) in its place."""
+test supplies one (9.0) in its place. The scene variants compile in ptx_compile.py, a
+process of their own that runs beside the rest of the suite."""
 import re
 import types
 
+import background
 import numba.cuda.dispatcher as dispatcher
+import ptx_compile
 import pytest
 from numba import config, cuda, typeof
 
 from sph import cuda as sph_cuda
 from sph import engine
-from studies import ptx_ops, scenes
+from studies import scenes
 
 pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
 
@@ -38,21 +41,21 @@ def _ptx(kernel, names, host):
     return ptx
 
 
-# every optional term in one variant, float32 storage in another: a variant is a
-# compile of 30-50 s on 2 cores. The batch loop (about 40% of a variant's compile) runs
-# block_loop, which every variant compiles in the one-block kernel, on slices of the
-# concatenated cases: what it adds does not depend on the terms, so one variant compiles it.
-@pytest.mark.parametrize("density,boundary,extra,precision,batch_loop", [
-    ("summation", "buffer", [], "float64", False), ("continuity", "periodic", [], "float32", False),
-    ("summation", "walls", ["adaptive-h", "pressure-energy", "viscosity-switch", "artificial-conductivity"],
-     "float64", True)])
-def test_scene_kernels_compile_for_sm90(density, boundary, extra, precision, batch_loop):
-    problem = "density-wave" if boundary == "periodic" else "sod"
-    prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
-    method["terms"] = method["terms"] + extra
-    scene = scenes.build(prob, scenes.with_density(method, density))
+PTX_SCRIPT = "ptx_compile.py"  # started by conftest when collection ends
+VARIANTS = ptx_compile.VARIANTS
+
+
+@pytest.fixture(scope="module")
+def compiled():
+    return background.result(PTX_SCRIPT)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_scene_kernels_compile_for_sm90(compiled, variant):
+    ptx = compiled[variant]
+    batch_loop = VARIANTS[variant][-1]
     names = list(ARGS) + ["k_block_loop", "k_grid_loop"] + (["k_batch_loop"] if batch_loop else [])
-    ptx = ptx_ops.kernels_ptx(scene, names)
+    assert sorted(ptx) == sorted(names)
     for name in names:
         assert ".target sm_90" in ptx[name] and ".entry" in ptx[name], name
     for name in ("k_density", "k_forces"):  # no function call per pair (h ** 1.0 once was libdevice's pow)

@@ -1,7 +1,8 @@
-"""The CUDA-simulator comparisons run as separate processes (the simulator must be on
-before numba is imported; the PTX tests need it off). They are single-threaded and
-slow, so conftest starts every selected one as soon as collection ends, and they run
-beside the rest of the suite at the lowest priority; a test's fixture then waits for its
+"""The scripts that compile or simulate for the consistency tests run as separate
+processes: the CUDA-simulator comparisons (the simulator must be on before numba is
+imported) and the PTX compiles (which need it off). They are single-threaded and slow,
+so conftest starts every selected one as soon as collection ends, and they run beside
+the rest of the suite at the lowest priority; a test's fixture then waits for its
 script's JSON."""
 import json
 import os
@@ -15,9 +16,9 @@ _RUNS = {}
 _RESULTS = {}
 
 
-def launch(script):
+def launch(script, simulator=True):
     if script not in _RUNS:
-        env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", PYTHONPATH=str(ROOT))
+        env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1" if simulator else "0", PYTHONPATH=str(ROOT))
         out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")
         # at the lowest priority: they take the cores the suite leaves idle (on the 2-core CI
         # machine, at equal priority they slowed the suite's compiles and timed runs)
@@ -28,9 +29,10 @@ def launch(script):
 
 
 def result(script, timeout=1200):
-    """The JSON the script printed last; fails with its stderr if it failed."""
+    """The JSON the script printed last (conftest launched it); fails with its stderr if
+    it failed."""
     if script not in _RESULTS:
-        proc, out, err = launch(script)
+        proc, out, err = _RUNS[script]
         proc.wait(timeout=timeout)
         out.seek(0)
         err.seek(0)
