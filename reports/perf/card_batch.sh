@@ -17,7 +17,7 @@ case "${1:-1}" in
 1)
 # CUDA against the CPU twin, seed and every scene
 (time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
-# the step split at 1e6 and 1e7: HEAD (session 16's pair-loop cuts), .prev (unsigned
+# the step split at 1e6 and 1e7: HEAD (sessions 16-17's pair-loop cuts), .prev (unsigned
 # neighbour indices only), .base (before both), one after the other in the same call
 timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${SPLIT_N:-1e6 1e7} --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
 for v in base prev; do
