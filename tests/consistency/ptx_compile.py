@@ -6,6 +6,7 @@ simulator off)."""
 import json
 import sys
 
+from sph import cuda as sph_cuda
 from studies import ptx_ops, scenes
 
 # every optional term in one variant, float32 storage in another: a variant is a
@@ -22,7 +23,6 @@ VARIANTS = {
 
 
 def compile_variant(density, boundary, extra, precision, batch_loop):
-    from sph import cuda as sph_cuda
     problem = "density-wave" if boundary == "periodic" else "sod"
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
     method["terms"] = method["terms"] + extra
