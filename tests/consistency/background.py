@@ -16,28 +16,27 @@ _RUNS = {}
 _RESULTS = {}
 
 
-def launch(command, simulator=True):
-    """Start "script [arguments]" (a script of this directory) once."""
-    if command not in _RUNS:
-        script, *args = command.split()
+def launch(script, simulator=True):
+    if script not in _RUNS:
         env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1" if simulator else "0", PYTHONPATH=str(ROOT))
         out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")
         # at the lowest priority: they take the cores the suite leaves idle (on the 2-core CI
         # machine, at equal priority they slowed the suite's compiles and timed runs)
-        proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / script), *args], env=env,
+        proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / script)], env=env,
                                 stdout=out, stderr=err, text=True, cwd=ROOT, preexec_fn=lambda: os.nice(19))
-        _RUNS[command] = (proc, out, err)
+        _RUNS[script] = (proc, out, err)
+    return _RUNS[script]
 
 
-def result(command, timeout=1200):
-    """The JSON the command printed last (conftest launched it); fails with its stderr if
+def result(script, timeout=1200):
+    """The JSON the script printed last (conftest launched it); fails with its stderr if
     it failed."""
-    if command not in _RESULTS:
-        proc, out, err = _RUNS[command]
+    if script not in _RESULTS:
+        proc, out, err = _RUNS[script]
         proc.wait(timeout=timeout)
         out.seek(0)
         err.seek(0)
         if proc.returncode != 0:
-            raise AssertionError(f"{command} failed:\n{err.read()[-3000:]}")
-        _RESULTS[command] = json.loads(out.read().strip().splitlines()[-1])
-    return _RESULTS[command]
+            raise AssertionError(f"{script} failed:\n{err.read()[-3000:]}")
+        _RESULTS[script] = json.loads(out.read().strip().splitlines()[-1])
+    return _RESULTS[script]

@@ -7,16 +7,12 @@ import pytest
 import background
 
 
-# started by conftest when collection ends, as two processes of about equal length, so
-# that the suite's last minutes keep both CI cores busy (sod-tiny changes the backend's
-# loop for later scenes, so it runs last in its process)
-SIM_SCRIPT = ("sim_compare.py sod-summation wave-continuity-periodic sod-tiny",
-              "sim_compare.py walls-summation sod-every-term sod-float32")
+SIM_SCRIPT = "sim_compare.py"  # started by conftest when collection ends
 
 
 @pytest.fixture(scope="module")
 def differences():
-    return {case: diff for command in SIM_SCRIPT for case, diff in background.result(command).items()}
+    return background.result(SIM_SCRIPT)
 
 
 CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
