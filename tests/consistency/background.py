@@ -25,7 +25,6 @@ def launch(script, simulator=True):
         proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / script)], env=env,
                                 stdout=out, stderr=err, text=True, cwd=ROOT, preexec_fn=lambda: os.nice(19))
         _RUNS[script] = (proc, out, err)
-    return _RUNS[script]
 
 
 def result(script, timeout=1200):
