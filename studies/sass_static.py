@@ -7,6 +7,7 @@ nvdisasm the instructions in each loop of the pair kernels (a loop: a backward b
 ptxas must be on PATH; nvdisasm on PATH or named by $NVDISASM (PyPI's
 nvidia-cuda-nvdisasm has one) adds the loop sizes. The figures are static: the card's
 timings say what they cost."""
+import argparse
 import os
 import re
 import shutil
@@ -105,8 +106,15 @@ def report(scene_name="sod-seed", overrides=None):
 
 def main(argv):
     from studies.scenes import parse_set
-    name = argv.pop(0) if argv and "=" not in argv[0] else "sod-seed"
-    result = report(name, parse_set(argv) if argv else None)
+    parser = argparse.ArgumentParser(prog="python -m studies.sass_static", description=__doc__.split("\n\n")[0])
+    parser.add_argument("scene", nargs="?", default="sod-seed", help="a scene of the catalogue (default sod-seed)")
+    parser.add_argument("overrides", nargs="*", metavar="key=value", help="scene fields to change")
+    args = parser.parse_args(argv)
+    if "=" in args.scene:  # only overrides were given: they apply to the default scene
+        args.overrides.insert(0, args.scene)
+        args.scene = "sod-seed"
+    name = args.scene
+    result = report(name, parse_set(args.overrides) if args.overrides else None)
     print(f"{name}: sm_90, ptxas -O3 (static counts; SASS instructions of each kernel's own code)")
     print(f"{'kernel':14s} {'regs':>5s} {'stack B':>8s} {'spill st':>9s} {'spill ld':>9s} {'instr':>6s}  "
           "loops: instructions/FP64 reciprocals")

@@ -68,3 +68,10 @@ def test_code_bytes_grow_with_the_kernel(tmp_path):
 def test_a_ptx_version_newer_than_ptxas_is_lowered(tmp_path):
     info, _ = sass_static._assemble(_chain("newer", 3, version="99.9"), str(tmp_path), "newer")
     assert info["instructions"] >= 3
+
+
+def test_help_prints_usage(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        sass_static.main(["--help"])
+    assert exit_.value.code == 0
+    assert "usage: python -m studies.sass_static [-h] [scene] [key=value ...]" in capsys.readouterr().out
