@@ -73,6 +73,16 @@ def resources(kernel):
     return out
 
 
+def device_label():
+    """The current card's name, compute capability and index (which card of a multi-GPU
+    host ran it: the Dask workers pin one each)."""
+    dev = cuda.get_current_device()
+    name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name
+    name = name.decode() if isinstance(name, bytes) else str(name)
+    cc = dev.compute_capability
+    return f"{name} (cc {cc[0]}.{cc[1]}, device {getattr(dev, 'id', 0)})"
+
+
 def _device(body):
     """A body as the kernels call it. Under the simulator kernels are Python and hand
     the bodies wrapped arrays, so the body (a numba function) gets the numpy arrays
@@ -698,11 +708,7 @@ class CudaBackend:
         # runs grid barriers in one block only
         sms = 1 if config.ENABLE_CUDASIM else dev.MULTIPROCESSOR_COUNT
         self.grid_blocks = min(_blocks(n, SCAN_THREADS // TEAM), sms)
-        name = getattr(dev, "name", "CUDA simulator")  # the simulator's device has no name
-        name = name.decode() if isinstance(name, bytes) else str(name)
-        cc = dev.compute_capability
-        # the index tells which card of a multi-GPU host ran it (the Dask workers pin one each)
-        self.device = f"{name} (cc {cc[0]}.{cc[1]}, device {getattr(dev, 'id', 0)})"
+        self.device = device_label()
 
     def load(self, host):
         host = dict(host)

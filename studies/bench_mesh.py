@@ -1,5 +1,8 @@
 """Benchmark of the finite-volume solver: median time-loop seconds over repeats and
-cell-updates per second, printed as a table and written as a dataset."""
+cell-updates per second, per scheme, run and mesh, printed as a table and written as a
+dataset. A run is the CPU ("cpu") or the GPU with its time loop in one block
+("cuda-block") or launched per phase ("cuda-phases"); beside the CPU, each GPU run's
+largest difference from the CPU's cells."""
 import platform
 import statistics
 
@@ -7,34 +10,56 @@ import numpy as np
 import xarray as xr
 
 from studies import mesh, problems
+from studies.errors import InputError
+
+RUNS = {"cpu": ("cpu", "auto"), "cuda": ("cuda", "auto"), "cuda-block": ("cuda", "block"),
+        "cuda-phases": ("cuda", "phases")}
 
 
-def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), repeats=5):
+def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), repeats=5, runs=("cpu",)):
+    for name in runs:
+        if name not in RUNS:
+            raise InputError(f"run = {name!r}: must be one of {', '.join(RUNS)}")
     problem = problems.load(problem_name)
-    wall = np.zeros((len(schemes), len(cells)))
-    steps = np.zeros_like(wall, dtype=np.int64)
+    shape = (len(schemes), len(runs), len(cells))
+    wall, diff = np.zeros(shape), np.full(shape, np.nan)
+    steps = np.zeros(shape, dtype=np.int64)
     for a, scheme in enumerate(schemes):
-        mesh.run_reference(problem, scheme, 8)  # compile outside the timed runs
-        for b, n in enumerate(cells):
-            times = []
-            for _ in range(repeats):
-                sol = mesh.run_reference(problem, scheme, int(n))
-                times.append(sol.attrs["wall_s"])
-            wall[a, b] = statistics.median(times)
-            steps[a, b] = sol.attrs["steps"]
-    rate = steps * np.asarray(cells)[None, :] / wall
-    ds = xr.Dataset({"wall_s": (("scheme", "cells"), wall), "steps": (("scheme", "cells"), steps),
-                     "cell_updates_per_s": (("scheme", "cells"), rate)},
-                    coords={"scheme": list(schemes), "cells": list(cells)},
-                    attrs={"problem": problem_name, "repeats": repeats, "cpu": platform.processor() or platform.machine(),
-                           "statistic": "median of the time loop (JIT excluded)"})
-    return ds
+        for b, name in enumerate(runs):
+            backend, loop = RUNS[name]
+            mesh.run_reference(problem, scheme, 8, backend=backend, loop=loop)  # compile outside the timed runs
+            for c, n in enumerate(cells):
+                times = []
+                for _ in range(repeats):
+                    sol = mesh.run_reference(problem, scheme, int(n), backend=backend, loop=loop)
+                    times.append(sol.attrs["wall_s"])
+                wall[a, b, c] = statistics.median(times)
+                steps[a, b, c] = sol.attrs["steps"]
+                if "cpu" in runs and name != "cpu":
+                    cpu = mesh.run_reference(problem, scheme, int(n))
+                    w, w_cpu = (np.array([s[k].values for k in ("rho", "v", "p")]) for s in (sol, cpu))
+                    diff[a, b, c] = np.max(np.abs(w - w_cpu) / np.abs(w_cpu).max(axis=1, keepdims=True))
+    rate = steps * np.asarray(cells)[None, None, :] / wall
+    dims = ("scheme", "run", "cells")
+    attrs = {"problem": problem_name, "repeats": repeats, "cpu": platform.processor() or platform.machine(),
+             "statistic": "median of the time loop (JIT excluded)"}
+    if any(RUNS[name][0] == "cuda" for name in runs):
+        from sph.cuda import device_label
+        attrs["device"] = device_label()
+    return xr.Dataset({"wall_s": (dims, wall), "steps": (dims, steps), "cell_updates_per_s": (dims, rate),
+                       "max_rel_diff_cpu": (dims, diff)},
+                      coords={"scheme": list(schemes), "run": list(runs), "cells": list(cells)}, attrs=attrs)
 
 
 def table(ds):
-    lines = [f"{'scheme':8s} {'cells':>6s} {'steps':>6s} {'median s':>10s} {'cell-updates/s':>15s}"]
+    lines = [f"{'scheme':8s} {'run':12s} {'cells':>6s} {'steps':>6s} {'median s':>10s} {'us/step':>9s} "
+             f"{'cell-updates/s':>15s} {'diff cpu':>9s}"]
     for scheme in ds.scheme.values:
-        for n in ds.cells.values:
-            r = ds.sel(scheme=scheme, cells=n)
-            lines.append(f"{scheme:8s} {n:6d} {int(r.steps):6d} {float(r.wall_s):10.4f} {float(r.cell_updates_per_s):15.3e}")
+        for name in ds.run.values:
+            for n in ds.cells.values:
+                r = ds.sel(scheme=scheme, run=name, cells=n)
+                diff = float(r.max_rel_diff_cpu)
+                lines.append(f"{scheme:8s} {name:12s} {n:6d} {int(r.steps):6d} {float(r.wall_s):10.4f} "
+                             f"{float(r.wall_s) / int(r.steps) * 1e6:9.2f} {float(r.cell_updates_per_s):15.3e} "
+                             f"{'-' if np.isnan(diff) else f'{diff:.1e}':>9s}")
     return "\n".join(lines)

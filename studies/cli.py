@@ -40,8 +40,13 @@ def _reference(args):
 
 def _bench_mesh(args):
     from studies import bench_mesh
-    ds = bench_mesh.run(args.problem, cells=tuple(args.cells), repeats=args.repeats)
-    print(f"{args.problem} to t_end, {args.repeats} repeats, median time loop, {ds.attrs['cpu']}")
+    if any(r.startswith("cuda") for r in args.run):
+        from sph.engine import cuda_available
+        if not cuda_available():
+            raise InputError(f"run = {args.run!r}: no CUDA GPU is available on this machine")
+    ds = bench_mesh.run(args.problem, cells=tuple(args.cells), repeats=args.repeats, runs=tuple(args.run))
+    where = ds.attrs["cpu"] + (f", {ds.attrs['device']}" if "device" in ds.attrs else "")
+    print(f"{args.problem} to t_end, {args.repeats} repeats, median time loop, {where}")
     print(bench_mesh.table(ds))
     if args.out:
         from studies.solution import write_netcdf
@@ -78,6 +83,8 @@ def build_parser():
     bm.add_argument("problem", nargs="?", default="sod")
     bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200])
     bm.add_argument("--repeats", type=int, default=5)
+    bm.add_argument("--run", nargs="+", default=["cpu"], metavar="RUN",
+                    help="cpu, cuda (one block up to 16384 cells), cuda-block, cuda-phases")
     bm.add_argument("--out")
     bm.set_defaults(func=_bench_mesh)
     return parser

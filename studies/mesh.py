@@ -17,8 +17,9 @@ def cell_centres(problem, cells):
     return lo + dx * (np.arange(cells) + 0.5), dx
 
 
-def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, backend="cpu"):
-    """A reference Solution; `backend` cuda runs Godunov / MUSCL-Hancock on the GPU."""
+def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, backend="cpu", loop="auto"):
+    """A reference Solution; `backend` cuda runs Godunov / MUSCL-Hancock on the GPU, its
+    time loop in one block or launched per phase (`loop`, as `finite_volume_cuda.solve`)."""
     if solver not in SOLVERS:
         raise InputError(f"solver = {solver!r}: must be one of {', '.join(SOLVERS)}")
     if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or cells < 2:
@@ -49,16 +50,18 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, ba
             method["limiter"] = limiter
         if backend not in ("cpu", "cuda"):
             raise InputError(f"backend = {backend!r}: the mesh solvers run on cpu or cuda")
+        run = dict(scheme=solver, flux=flux, limiter=limiter, cfl=cfl, boundary=(problem.boundary, problem.boundary))
         if backend == "cuda":
             from reference import finite_volume_cuda as fv
+            run["loop"] = loop
         else:
             fv = finite_volume
-        result = fv.solve(problem.initial(x), dx, problem.t_end, problem.gamma, scheme=solver, flux=flux,
-                          limiter=limiter, cfl=cfl, boundary=(problem.boundary, problem.boundary))
+        result = fv.solve(problem.initial(x), dx, problem.t_end, problem.gamma, **run)
         method["backend"] = backend
     rho, v, p = result["w"]
     with np.errstate(divide="ignore", invalid="ignore"):
         e = np.where(rho > 0, p / ((problem.gamma - 1.0) * rho), 0.0)
     return make_solution(x, {"rho": rho, "v": v, "p": p, "e": e}, t=problem.t_end, solver=solver,
                          method=method, wall_s=result["wall_s"], steps=result["steps"],
-                         problem=problem.name, dx=dx, compile_s=result["compile_s"])
+                         problem=problem.name, dx=dx, compile_s=result["compile_s"],
+                         **({"loop": result["loop"]} if "loop" in result else {}))

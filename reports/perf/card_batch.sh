@@ -23,6 +23,8 @@ timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${
 for v in base prev; do
   (cd .$v && PYTHONPATH=/tmp/site:. timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${SPLIT_N:-1e6 1e7} --out $OUT/split_$v.nc) > $OUT/split_$v.log 2>&1
 done
+# MUSCL / Godunov: the CPU against the GPU's one-block time loop and its launch per phase
+timeout 100 python3 -m studies.cli bench-mesh sod --cells 400 800 3200 6400 --run cpu cuda-block cuda-phases --out $OUT/mesh.nc > $OUT/mesh.log 2>&1
 ;;
 2)
 # the grid loop's step split at HEAD

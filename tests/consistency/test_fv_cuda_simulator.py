@@ -1,5 +1,5 @@
 """The finite-volume solver's CUDA kernels reproduce the CPU solver (same bodies):
-under numba's simulator, in a separate process, to 1e-12 with the same step count; and
+under numba's simulator, in a separate process, both loops, to 1e-12 with the same step count; and
 every kernel compiles to PTX for sm_90."""
 
 import numpy as np
@@ -16,9 +16,11 @@ def differences():
     return background.result(SIM_SCRIPT)
 
 
+@pytest.mark.parametrize("loop", ["block", "phases"])
 @pytest.mark.parametrize("case", ["sod-muscl", "toro-3-godunov", "sod-muscl-walls"])
-def test_cpu_and_simulated_cuda_agree(differences, case):
-    diff = differences[case]
+def test_cpu_and_simulated_cuda_agree(differences, case, loop):
+    diff = differences[f"{case}/{loop}"]
+    assert diff["loop"] == loop
     assert diff["steps"][0] == diff["steps"][1] > 0
     assert diff["t"][0] == diff["t"][1]
     assert diff["max_rel_diff"] <= 1e-12
@@ -35,7 +37,10 @@ def test_kernels_compile_for_sm90(monkeypatch):
     f, i = typeof(1.0), typeof(1)
     args = [(typeof(w), i, i, i, typeof(ctl)), (typeof(w), f, typeof(ctl)), (f, f, typeof(ctl)),
             (typeof(w), typeof(face), f, f, typeof(ctl)), (typeof(face), typeof(flux_at), f, typeof(ctl)),
-            (typeof(w), typeof(flux_at), f, f, typeof(ctl), typeof(bad)), (typeof(ctl), typeof(bad))]
-    for kernel, sig in zip(fvc._build("muscl", "hllc", "mc"), args):
+            (typeof(w), typeof(flux_at), f, f, typeof(ctl), typeof(bad)), (typeof(ctl), typeof(bad)),
+            (i, typeof(w), typeof(face), typeof(flux_at), i, i, i, f, f, f, typeof(ctl), typeof(bad))]
+    kernels = fvc._build("muscl", "hllc", "mc")
+    assert len(kernels) == len(args)
+    for kernel, sig in zip(kernels, args):
         ptx, _ = cuda.compile_ptx(kernel.py_func, sig, cc=(9, 0))
         assert ".target sm_90" in ptx and ".entry" in ptx
