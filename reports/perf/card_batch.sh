@@ -17,14 +17,17 @@ case "${1:-1}" in
 1)
 # CUDA against the CPU twin, seed and every scene
 (time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
-# the step split at 1e6 and 1e7: HEAD (sessions 16-17's pair-loop cuts), .prev (unsigned
-# neighbour indices only), .base (before both), one after the other in the same call
+# the step split at 1e6 and 1e7: HEAD (sessions 16-17's pair-loop cuts), .base (before
+# them and the unsigned index), then the mesh solver's loops, then .prev (unsigned
+# neighbour indices only): the same-run ratios first, as the card may be an H200
 timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${SPLIT_N:-1e6 1e7} --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
-for v in base prev; do
-  (cd .$v && PYTHONPATH=/tmp/site:. timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${SPLIT_N:-1e6 1e7} --out $OUT/split_$v.nc) > $OUT/split_$v.log 2>&1
-done
+bench_at() {
+  (cd .$1 && PYTHONPATH=/tmp/site:. timeout 100 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n ${SPLIT_N:-1e6 1e7} --out $OUT/split_$1.nc) > $OUT/split_$1.log 2>&1
+}
+bench_at base
 # MUSCL / Godunov: the CPU against the GPU's one-block time loop and its launch per phase
 timeout 100 python3 -m studies.cli bench-mesh sod --cells 400 800 3200 6400 --run cpu cuda-block cuda-phases --out $OUT/mesh.nc > $OUT/mesh.log 2>&1
+bench_at prev
 ;;
 2)
 # the grid loop's step split at HEAD
