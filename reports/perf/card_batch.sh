@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The next card batch in two calls of under 600 s each, most wanted first: `card_batch.sh 1`
+# The next card batch in two calls of under 600 s each, most wanted first (`card_batch.sh 0`:
+# the most wanted of both in ~350 s, for a short lease): `card_batch.sh 1`
 # (CUDA against the CPU twin, the pair-loop changes' step split), then `card_batch.sh 2`
 # (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so
 # a short lease still brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from
@@ -14,6 +15,15 @@ export PYTHONPATH=/tmp/site:.
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
 git rev-parse HEAD > $OUT/commit.txt 2>&1
 case "${1:-1}" in
+0)
+# a short lease (under ~350 s): seed agreement, the 1e7 split with its same-run baseline,
+# the mesh solver's loops, the grid loop's phases at 10000 particles
+(time timeout 90 python3 -m studies.gpu_check $OUT/full --seed-only) > $OUT/full.log 2>&1
+timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1
+(cd .base && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_base.nc) > $OUT/split_base.log 2>&1
+timeout 80 python3 -m studies.cli bench-mesh sod --cells 400 800 3200 --run cpu cuda-block cuda-phases --out $OUT/mesh.nc > $OUT/mesh.log 2>&1
+timeout 60 python3 -m studies.bench_grid --n 10000 --out $OUT/grid.nc > $OUT/grid.log 2>&1
+;;
 1)
 # CUDA against the CPU twin, seed and every scene
 (time timeout 150 python3 -m studies.gpu_check $OUT/full --seed-only --scenes) > $OUT/full.log 2>&1
@@ -57,5 +67,5 @@ timeout 90 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --l
 # classic Sod at 6400 and 12800 particles, now in the grid loop (L1 9.049e-4, 7.651e-4)
 for n in 6400 12800; do timeout 45 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done
 ;;
-*) echo "card_batch.sh: part must be 1 or 2, not '$1'" >&2; exit 2 ;;
+*) echo "card_batch.sh: part must be 0, 1 or 2, not '$1'" >&2; exit 2 ;;
 esac
