@@ -38,6 +38,19 @@ def _device(fn):
     return call
 
 
+@cuda.jit(device=True)
+def _tree_max(best, t):
+    """best[0] = the largest of best[:blockDim.x] (a power of two), by a tree; every thread
+    of the block calls it."""
+    cuda.syncthreads()
+    width = cuda.blockDim.x // 2
+    while width > 0:
+        if t < width:
+            best[t] = max(best[t], best[t + width])
+        cuda.syncthreads()
+        width //= 2
+
+
 def _build(scheme, flux, limiter):
     b = make_bodies(scheme, flux, limiter)
     signal, faces, interface = _device(b["signal"]), _device(b["faces"]), _device(b["interface"])
@@ -67,13 +80,7 @@ def _build(scheme, flux, limiter):
         t = cuda.threadIdx.x
         n = w.shape[1] - 2 * NG
         best[t] = signal(k + NG, w, g) if k < n and ctl[DONE] == 0.0 else 0.0
-        cuda.syncthreads()
-        width = THREADS // 2
-        while width > 0:
-            if t < width:
-                best[t] = max(best[t], best[t + width])
-            cuda.syncthreads()
-            width //= 2
+        _tree_max(best, t)
         if t == 0:
             cuda.atomic.max(ctl, SMAX, best[0])
 
@@ -122,13 +129,7 @@ def _build(scheme, flux, limiter):
             for k in range(t, n, nt):
                 mine = max(mine, signal(k + NG, w, g))
             best[t] = mine
-            cuda.syncthreads()
-            width = nt // 2
-            while width > 0:
-                if t < width:
-                    best[t] = max(best[t], best[t + width])
-                cuda.syncthreads()
-                width //= 2
+            _tree_max(best, t)
             dt = size(best[0], int(ctl[STEPS]), cfl, dx, ctl[T_END] - ctl[T])
             for k in range(t, n + 2, nt):
                 faces(k, w, face, 0.5 * dt / dx, g)
