@@ -35,7 +35,8 @@ def _reference(args):
             raise InputError("backend = 'cuda': no CUDA GPU is available on this machine")
     sol = mesh.run_reference(problem, args.solver, args.cells, flux=args.flux, limiter=args.limiter,
                              cfl=args.cfl, backend=args.backend)
-    _report_solution(sol, problem, args, f"{args.solver}, {args.cells} cells")
+    where = f", cuda, {sol.attrs['loop']} loop" if "loop" in sol.attrs else ""
+    _report_solution(sol, problem, args, f"{args.solver}, {args.cells} cells{where}")
 
 
 def _bench_mesh(args):
