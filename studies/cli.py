@@ -41,7 +41,7 @@ def _reference(args):
 
 def _bench_mesh(args):
     from studies import bench_mesh
-    if any(r.startswith("cuda") for r in args.run):
+    if any(bench_mesh.RUNS.get(r, ("",))[0] == "cuda" for r in args.run):  # a bad name: bench_mesh says so
         from sph.engine import cuda_available
         if not cuda_available():
             raise InputError(f"run = {args.run!r}: no CUDA GPU is available on this machine")

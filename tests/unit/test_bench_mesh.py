@@ -10,7 +10,7 @@ from studies.errors import InputError
 def test_cpu_run_fills_the_dataset():
     ds = bench_mesh.run(cells=(16, 32), schemes=("muscl",), repeats=1)
     steps = ds.steps.sel(scheme="muscl", run="cpu").values
-    assert steps[1] > steps[0] > 0  # half the cells: about twice the steps at the same CFL
+    assert steps[1] > steps[0] > 0  # twice the cells: about twice the steps at the same CFL
     rate = ds.cell_updates_per_s.values.ravel()
     np.testing.assert_allclose(rate, steps * np.array([16, 32]) / ds.wall_s.values.ravel())
     assert np.isnan(ds.max_rel_diff_cpu.values).all()  # nothing to compare the CPU with
