@@ -16,6 +16,10 @@ RUNS = {"cpu": ("cpu", "auto"), "cuda": ("cuda", "auto"), "cuda-block": ("cuda",
         "cuda-phases": ("cuda", "phases")}
 
 
+def _cells(solution):
+    return np.array([solution[k].values for k in ("rho", "v", "p")])
+
+
 def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), repeats=5, runs=("cpu",)):
     for name in runs:
         if name not in RUNS:
@@ -24,6 +28,7 @@ def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), rep
     shape = (len(schemes), len(runs), len(cells))
     wall, diff = np.zeros(shape), np.full(shape, np.nan)
     steps = np.zeros(shape, dtype=np.int64)
+    cpu_cells = {}  # (scheme, cells): the CPU's (rho, v, p), once each
     for a, scheme in enumerate(schemes):
         for b, name in enumerate(runs):
             backend, loop = RUNS[name]
@@ -36,8 +41,9 @@ def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), rep
                 wall[a, b, c] = statistics.median(times)
                 steps[a, b, c] = sol.attrs["steps"]
                 if "cpu" in runs and name != "cpu":
-                    cpu = mesh.run_reference(problem, scheme, int(n))
-                    w, w_cpu = (np.array([s[k].values for k in ("rho", "v", "p")]) for s in (sol, cpu))
+                    if (scheme, n) not in cpu_cells:
+                        cpu_cells[scheme, n] = _cells(mesh.run_reference(problem, scheme, int(n)))
+                    w, w_cpu = _cells(sol), cpu_cells[scheme, n]
                     diff[a, b, c] = np.max(np.abs(w - w_cpu) / np.abs(w_cpu).max(axis=1, keepdims=True))
     rate = steps * np.asarray(cells)[None, None, :] / wall
     dims = ("scheme", "run", "cells")
