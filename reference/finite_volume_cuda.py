@@ -131,14 +131,15 @@ def _build(scheme, flux, limiter):
             best[t] = mine
             _tree_max(best, t)
             dt = size(best[0], int(ctl[STEPS]), cfl, dx, ctl[T_END] - ctl[T])
+            half, lam = 0.5 * dt / dx, dt / dx
             for k in range(t, n + 2, nt):
-                faces(k, w, face, 0.5 * dt / dx, g)
+                faces(k, w, face, half, g)
             cuda.syncthreads()
             for f in range(t, n + 1, nt):
                 interface(f, face, flux_at, g)
             cuda.syncthreads()
             for k in range(t, n, nt):
-                if update(k, w, flux_at, dt / dx, g):
+                if update(k, w, flux_at, lam, g):
                     cuda.atomic.min(bad, 0, k)
             cuda.syncthreads()
             if t == 0:

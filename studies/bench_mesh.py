@@ -24,6 +24,8 @@ def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), rep
     for name in runs:
         if name not in RUNS:
             raise InputError(f"run = {name!r}: must be one of {', '.join(RUNS)}")
+    if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
+        raise InputError(f"repeats = {repeats!r}: must be an integer >= 1")
     problem = problems.load(problem_name)
     shape = (len(schemes), len(runs), len(cells))
     wall, diff = np.zeros(shape), np.full(shape, np.nan)

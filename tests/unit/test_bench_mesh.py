@@ -21,3 +21,8 @@ def test_cpu_run_fills_the_dataset():
 def test_unknown_run_is_named():
     with pytest.raises(InputError, match="run = 'gpu': must be one of cpu, cuda, cuda-block, cuda-phases"):
         bench_mesh.run(runs=("gpu",))
+
+
+def test_no_repeats_is_named():
+    with pytest.raises(InputError, match="repeats = 0: must be an integer >= 1"):
+        bench_mesh.run(repeats=0)
