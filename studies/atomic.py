@@ -5,6 +5,8 @@ import os
 from pathlib import Path
 import tempfile
 
+from studies.errors import InputError
+
 
 @contextlib.contextmanager
 def replacing(path):
@@ -24,3 +26,21 @@ def write_text(path, text):
     with replacing(path) as tmp:
         Path(tmp).write_text(text)
     return Path(path)
+
+
+def check_writable(path, field):
+    """An InputError naming `field` unless a file or folder can be made at `path`, asked
+    before the work starts, so that a long run does not end on a path it cannot write:
+    a trial folder goes in the nearest folder that exists, and is removed."""
+    path = Path(path)
+    there = path
+    while not there.exists() and there != there.parent:
+        there = there.parent
+    if there == path and not path.is_dir():
+        there = path.parent
+    if not there.is_dir():
+        raise InputError(f"{field} = {str(path)!r}: {there} is not a folder")
+    try:
+        tempfile.TemporaryDirectory(dir=there, prefix=".sph-verify-probe.").cleanup()
+    except OSError as err:
+        raise InputError(f"{field} = {str(path)!r}: cannot write in {there} ({err.strerror})") from None

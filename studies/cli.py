@@ -3,6 +3,7 @@ import argparse
 import sys
 
 from studies import norms, problems
+from studies.atomic import check_writable
 from studies.errors import InputError
 
 
@@ -91,15 +92,25 @@ def build_parser():
     return parser
 
 
+# the arguments that name something the command writes
+OUTPUTS = ("out", "plot", "animate")
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
+        for field in OUTPUTS:
+            if getattr(args, field, None):
+                check_writable(getattr(args, field), field)
         code = args.func(args) or 0
     except (InputError, ValueError) as err:  # SceneError and the solvers' input checks too
         print(f"sph-verify: error: {err}", file=sys.stderr)
         return 2
     except FloatingPointError as err:
         print(f"sph-verify: run failed: {err}", file=sys.stderr)
+        return 1
+    except OSError as err:  # a disk that filled or a folder removed mid-run
+        print(f"sph-verify: error: {err}", file=sys.stderr)
         return 1
     return code
 

@@ -2,7 +2,9 @@ import os
 
 import pytest
 
-from studies.atomic import replacing, write_text
+from studies import cli
+from studies.atomic import check_writable, replacing, write_text
+from studies.errors import InputError
 
 
 def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
@@ -25,3 +27,24 @@ def test_a_finished_write_replaces_the_file(tmp_path):
             f.write("new")
     assert path.read_text() == "new"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["result.json"]
+
+
+def test_an_output_path_that_can_be_made_passes_and_leaves_nothing(tmp_path):
+    check_writable(tmp_path / "new" / "deeper" / "result.nc", "out")
+    check_writable(tmp_path, "out")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_output_under_a_file_is_an_input_error_naming_the_field(tmp_path):
+    (tmp_path / "notes.txt").write_text("x")
+    with pytest.raises(InputError, match=r"plot = '.*notes.txt/fig.png': .*notes.txt is not a folder"):
+        check_writable(tmp_path / "notes.txt" / "fig.png", "plot")
+
+
+def test_the_cli_refuses_an_unwritable_output_before_any_work(tmp_path, monkeypatch, capsys):
+    (tmp_path / "notes.txt").write_text("x")
+    monkeypatch.setattr(cli, "_reference", lambda args: pytest.fail("the solver ran"))
+    code = cli.main(["reference", "sod", "--out", str(tmp_path / "notes.txt" / "sod.nc")])
+    assert code == 2
+    assert "out = " in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
