@@ -56,8 +56,9 @@ BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
 body = numba.njit(error_model="numpy")
 
 
-def make_bodies(dim, kernel, terms, boundary):
-    """Compile the bodies for one scene specification; returns a dict of functions."""
+def make_bodies(dim, kernel, terms, boundary, reach=1):
+    """Compile the bodies for one scene specification, on a grid of `reach` cells to a
+    kernel support; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
     continuity = "continuity-density" in terms
     conductivity = "artificial-conductivity" in terms
@@ -70,7 +71,10 @@ def make_bodies(dim, kernel, terms, boundary):
     mode = BOUNDARY_MODES[boundary]
     periodic = mode == 1
     walls = mode == 2
-    noff = 3**dim
+    side = 2 * reach + 1  # cells a neighbour search visits along each axis
+    # in 1D those cells hold one run of slots (the particles are sorted by cell), in two
+    # or three pieces where a periodic search wraps; otherwise one cell a segment
+    segments = (3 if periodic else 1) if dim == 1 else side**dim
 
     @numba.njit(inline="always")
     def coord(x, k, grid_f, grid_i):
@@ -86,13 +90,13 @@ def make_bodies(dim, kernel, terms, boundary):
 
     @numba.njit(inline="always")
     def neighbour_cell(i, o, pos, grid_f, grid_i):
-        """Linear index of the o-th of the 3^dim cells around particle i, or -1."""
+        """Linear index of the o-th of the side^dim cells around particle i, or -1."""
         lin = 0
         for k in range(dim):
             step = 1
             for _ in range(k):
-                step *= 3
-            ck = coord(pos[k, i], k, grid_f, grid_i) + (o // step) % 3 - 1
+                step *= side
+            ck = coord(pos[k, i], k, grid_f, grid_i) + (o // step) % side - reach
             n = grid_i[k]
             if periodic and k == 0:
                 ck = (ck + n) % n
@@ -100,6 +104,34 @@ def make_bodies(dim, kernel, terms, boundary):
                 return -1
             lin += ck * grid_i[dim + k]
         return lin
+
+    @numba.njit(inline="always")
+    def cell_run(first, last, cell_start, cell_count):
+        """(start, count) of the slots of cells first..last, or (0, 0) for none."""
+        if first > last:
+            return 0, 0
+        start = cell_start[first]
+        return start, cell_start[last] + cell_count[last] - start
+
+    @numba.njit(inline="always")
+    def segment(i, o, pos, grid_f, grid_i, cell_start, cell_count):
+        """(start, count) of the o-th run of candidate slots for particle i, in the order
+        of the cells: in 1D the cells within `reach` of i's (with periodic wrap: the
+        wrapped-round cells below, those in the box, the wrapped-round cells above),
+        otherwise the o-th cell around i's."""
+        if dim > 1:
+            cell = neighbour_cell(i, o, pos, grid_f, grid_i)
+            if cell < 0:
+                return 0, 0
+            return cell_start[cell], cell_count[cell]
+        n = grid_i[0]
+        c = coord(pos[0, i], 0, grid_f, grid_i)
+        lo, hi = c - reach, c + reach
+        if o == 1 or not periodic:
+            return cell_run(max(lo, 0), min(hi, n - 1), cell_start, cell_count)
+        if o == 0:
+            return cell_run(lo + n, n - 1, cell_start, cell_count)
+        return cell_run(0, hi - n, cell_start, cell_count)
 
     @numba.njit(inline="always")
     def separation(i, j, pos, grid_f, mirror):
@@ -160,12 +192,8 @@ def make_bodies(dim, kernel, terms, boundary):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
                 continue
-            for o in range(noff):
-                cell = neighbour_cell(i, o, pos, grid_f, grid_i)
-                if cell < 0:
-                    continue
-                start = cell_start[cell]
-                count = cell_count[cell]
+            for o in range(segments):
+                start, count = segment(i, o, pos, grid_f, grid_i, cell_start, cell_count)
                 j = start + (lane - seen) % lanes
                 seen += count
                 # not range(): with a run-time step it keeps a signed trip count beside j
@@ -191,10 +219,10 @@ def make_bodies(dim, kernel, terms, boundary):
 
     @numba.njit(inline="always")
     def h_cap(grid_f):
-        """The largest h whose support fits one cell: the search visits one cell each way."""
-        cap = 1.0 / (SUPPORT * grid_f[dim])
+        """The largest h whose support fits `reach` cells: the search visits that many each way."""
+        cap = reach / (SUPPORT * grid_f[dim])
         for k in range(1, dim):
-            cap = min(cap, 1.0 / (SUPPORT * grid_f[dim + k]))
+            cap = min(cap, reach / (SUPPORT * grid_f[dim + k]))
         return cap
 
     @numba.njit(inline="always")
@@ -224,7 +252,7 @@ def make_bodies(dim, kernel, terms, boundary):
         the pair length h_ij = (h_i + h_j) / 2 the forces use (with a gather length h_i
         instead, a jump in h unbalances the pressure at the contact). Adaptive h: h_i and
         rho_i solved together, rho_i = sum_j m_j W(r_ij, h_i) = m_i (eta / h_i)^dim, by
-        Newton from the last step's h_i (capped so 2 h_i fits a cell), and the grad-h
+        Newton from the last step's h_i (capped so 2 h_i fits the search), and the grad-h
         factor omega_i = 1 + h_i / (dim rho_i) sum_j m_j dW/dh. Pressure-energy: p_i is
         the smoothed (gamma - 1) sum_j m_j e_j W, and with adaptive h omega_i holds instead
         the grad-h coefficient A_i = h_i dP_i/dh_i / ((gamma - 1) dim rho_i omega_i), the
@@ -271,12 +299,8 @@ def make_bodies(dim, kernel, terms, boundary):
             mirror = image_kind(i, pos, h, grid_f, img) if walls else 0
             if mirror < 0:
                 continue
-            for o in range(noff):
-                cell = neighbour_cell(i, o, pos, grid_f, grid_i)
-                if cell < 0:
-                    continue
-                start = cell_start[cell]
-                count = cell_count[cell]
+            for o in range(segments):
+                start, count = segment(i, o, pos, grid_f, grid_i, cell_start, cell_count)
                 j = start + (lane - seen) % lanes
                 seen += count
                 # not range(): with a run-time step it keeps a signed trip count beside j

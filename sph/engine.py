@@ -134,14 +134,18 @@ class Scene:
 # adaptive h may grow to this factor of the scene's largest initial h: the cells are made
 # that much larger (and the engine caps h there), so no neighbour is ever missed
 H_GROWTH = 2.0
+# cells to a kernel support: a search over 2 REACH + 1 cells an axis takes in (2 + 1 / REACH)
+# supports for the 2 a neighbour can be in
+REACH = 1
 
 
 def _grid(scene):
-    """Cell grid over the particles' box with cells no smaller than the kernel support.
+    """Cell grid over the particles' box with REACH cells to the kernel support.
     Particles that later leave the box are clamped into its edge cells, which keeps
     every pair within reach (see bodies.coord)."""
     dim = scene.dim
-    size = SUPPORT * float(np.max(scene.h)) * (H_GROWTH if "adaptive-h" in scene.terms else 1.0)
+    support = SUPPORT * float(np.max(scene.h)) * (H_GROWTH if "adaptive-h" in scene.terms else 1.0)
+    size = support / REACH
     lo = np.empty(dim)
     ncell = np.empty(dim, dtype=np.int64)
     inv = np.empty(dim)
@@ -149,11 +153,11 @@ def _grid(scene):
         if k == 0 and scene.boundary in ("periodic", "walls"):
             a, b = scene.domain
         else:
-            a, b = float(scene.pos[k].min()) - size, float(scene.pos[k].max()) + size
+            a, b = float(scene.pos[k].min()) - support, float(scene.pos[k].max()) + support
         ncell[k] = max(1, int(math.floor((b - a) / size)))
         lo[k] = a
         inv[k] = ncell[k] / (b - a)
-    if scene.boundary == "periodic" and ncell[0] < 3:
+    if scene.boundary == "periodic" and ncell[0] < 3 * REACH:  # a search must not wrap onto itself
         raise SceneError(f"domain = {list(scene.domain)}: a periodic box needs >= 3 kernel supports")
     stride = np.cumprod(np.concatenate([[1], ncell[:-1]])).astype(np.int64)
     period = scene.domain[1] - scene.domain[0]
@@ -200,13 +204,14 @@ def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them (the
     physics parameters are read at run time from `par`, open ends from `grid_f`)."""
     mode = B.BOUNDARY_MODES[scene.boundary]
-    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), mode, scene.precision)
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), mode, scene.precision, REACH)
 
 
 def compiled_bodies(scene):
     key = compile_key(scene)
     if key not in _BODIES:
-        _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary)
+        _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
+                                     REACH)
     return _BODIES[key]
 
 
