@@ -134,18 +134,24 @@ class Scene:
 # adaptive h may grow to this factor of the scene's largest initial h: the cells are made
 # that much larger (and the engine caps h there), so no neighbour is ever missed
 H_GROWTH = 2.0
-# cells to a kernel support: a search over 2 REACH + 1 cells an axis takes in (2 + 1 / REACH)
-# supports for the 2 a neighbour can be in
+# cells to a kernel support in 1D: a search over 2 REACH + 1 cells takes in 2 + 1 / REACH
+# supports for the 2 a neighbour can be in, and stays one run of slots. In more dimensions
+# every cell is a run of its own, (2 REACH + 1)^dim of them, so there cells stay a support.
 REACH = 1
 
 
+def reach_of(scene):
+    return REACH if scene.dim == 1 else 1
+
+
 def _grid(scene):
-    """Cell grid over the particles' box with REACH cells to the kernel support.
+    """Cell grid over the particles' box with `reach_of` cells to the kernel support.
     Particles that later leave the box are clamped into its edge cells, which keeps
     every pair within reach (see bodies.coord)."""
     dim = scene.dim
     support = SUPPORT * float(np.max(scene.h)) * (H_GROWTH if "adaptive-h" in scene.terms else 1.0)
-    size = support / REACH
+    reach = reach_of(scene)
+    size = support / reach
     lo = np.empty(dim)
     ncell = np.empty(dim, dtype=np.int64)
     inv = np.empty(dim)
@@ -157,7 +163,7 @@ def _grid(scene):
         ncell[k] = max(1, int(math.floor((b - a) / size)))
         lo[k] = a
         inv[k] = ncell[k] / (b - a)
-    if scene.boundary == "periodic" and ncell[0] < 3 * REACH:  # a search must not wrap onto itself
+    if scene.boundary == "periodic" and ncell[0] < 3 * reach:  # a search must not wrap onto itself
         raise SceneError(f"domain = {list(scene.domain)}: a periodic box needs >= 3 kernel supports")
     stride = np.cumprod(np.concatenate([[1], ncell[:-1]])).astype(np.int64)
     period = scene.domain[1] - scene.domain[0]
@@ -204,14 +210,14 @@ def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them (the
     physics parameters are read at run time from `par`, open ends from `grid_f`)."""
     mode = B.BOUNDARY_MODES[scene.boundary]
-    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), mode, scene.precision, REACH)
+    return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), mode, scene.precision, reach_of(scene))
 
 
 def compiled_bodies(scene):
     key = compile_key(scene)
     if key not in _BODIES:
         _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
-                                     REACH)
+                                     reach_of(scene))
     return _BODIES[key]
 
 

@@ -21,7 +21,7 @@ snap() { tar -czf $OUT_BACK/batch.tgz.part -C $OUT . && mv $OUT_BACK/batch.tgz.p
 # a copy of this tree with REACH cells to a kernel support (sph/engine.py), at /tmp/reach$1
 reach_copy() {
   rm -rf /tmp/reach$1 && mkdir /tmp/reach$1 && cp -r sph studies /tmp/reach$1
-  sed -i "s/^REACH = 1$/REACH = $1/" /tmp/reach$1/sph/engine.py
+  sed -i -E "s/^REACH = [0-9]+$/REACH = $1/" /tmp/reach$1/sph/engine.py
   grep -c "^REACH = $1$" /tmp/reach$1/sph/engine.py > $OUT/reach$1_patched.txt
 }
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
