@@ -137,7 +137,7 @@ H_GROWTH = 2.0
 # cells to a kernel support in 1D: a search over 2 REACH + 1 cells takes in 2 + 1 / REACH
 # supports for the 2 a neighbour can be in, and stays one run of slots. In more dimensions
 # every cell is a run of its own, (2 REACH + 1)^dim of them, so there cells stay a support.
-REACH = 1
+REACH = 4
 
 
 def reach_of(scene):

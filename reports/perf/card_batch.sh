@@ -4,7 +4,7 @@
 # (CUDA against the CPU twin, the pair-loop changes' step split), then `card_batch.sh 2`
 # (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so
 # a short lease still brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from
-# the repo root; writes to $OUT. Three copies go along, made beforehand and named in the run's carry with ".whl":
+# the repo root; packs what it writes in $OUT/batch.tgz. Three copies go along, made beforehand and named in the run's carry with ".whl":
 #   .next  the candidate, branch warp-sync:
 #          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
@@ -33,10 +33,9 @@ case "${1:-1}" in
 (time timeout 90 python3 -m studies.gpu_check $OUT/full --seed-only) > $OUT/full.log 2>&1; snap
 timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1; snap
 (cd .base && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_base.nc) > $OUT/split_base.log 2>&1; snap
-# four cells to a support: the 1e7 split, and sod-seed's results against the CPU twin
-reach_copy 4
-(cd /tmp/reach4 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_reach4.nc) > $OUT/split_reach4.log 2>&1; snap
-(cd /tmp/reach4 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.gpu_check $OUT/reach4 --seed-only) > $OUT/reach4_check.log 2>&1; snap
+# one cell to a support, as before session 19 (HEAD has four): the 1e7 split in the same call
+reach_copy 1
+(cd /tmp/reach1 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_reach1.nc) > $OUT/split_reach1.log 2>&1; snap
 timeout 80 python3 -m studies.cli bench-mesh sod --cells 400 800 3200 --run cpu cuda-block cuda-phases --out $OUT/mesh.nc > $OUT/mesh.log 2>&1; snap
 timeout 60 python3 -m studies.bench_grid --n 10000 --out $OUT/grid.nc > $OUT/grid.log 2>&1; snap
 ;;
