@@ -56,7 +56,7 @@ BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
 body = numba.njit(error_model="numpy")
 
 
-def make_bodies(dim, kernel, terms, boundary, reach=1):
+def make_bodies(dim, kernel, terms, boundary, reach):
     """Compile the bodies for one scene specification, on a grid of `reach` cells to a
     kernel support; returns a dict of functions."""
     w, dwdr = make_kernel(kernel, dim)
