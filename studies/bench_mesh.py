@@ -30,7 +30,7 @@ def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), rep
     shape = (len(schemes), len(runs), len(cells))
     wall, diff = np.zeros(shape), np.full(shape, np.nan)
     steps = np.zeros(shape, dtype=np.int64)
-    cpu_cells = {}  # (scheme, cells): the CPU's (rho, v, p), once each
+    cpu_cells = {}  # (scheme, cells): the CPU's (rho, v, p), from its timed run or solved once
     for a, scheme in enumerate(schemes):
         for b, name in enumerate(runs):
             backend, loop = RUNS[name]
@@ -42,7 +42,9 @@ def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), rep
                     times.append(sol.attrs["wall_s"])
                 wall[a, b, c] = statistics.median(times)
                 steps[a, b, c] = sol.attrs["steps"]
-                if "cpu" in runs and name != "cpu":
+                if name == "cpu":
+                    cpu_cells[scheme, n] = _cells(sol)
+                elif "cpu" in runs:
                     if (scheme, n) not in cpu_cells:
                         cpu_cells[scheme, n] = _cells(mesh.run_reference(problem, scheme, int(n)))
                     w, w_cpu = _cells(sol), cpu_cells[scheme, n]
