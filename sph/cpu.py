@@ -6,6 +6,12 @@ default threading layer; OMP_WAIT_POLICY=passive and the workqueue layer were sl
 The sort returns early when the cell keys already come out in order (most steps in 1D):
 its argsort and the permutation of 15 arrays were 13% of the seed's time loop.
 
+Compile time is most of a short run's cost (each test, each CLI call, each dask worker
+compiles), so the sort's helpers avoid what numba compiles slowly: slice assignment
+(`a[:] = b` compiled its shape-mismatch error path, ~1.2 s a use) and np.argsort's
+mergesort (~3 s); a counting sort over the cells, stable like the mergesort, gives the
+same order. The first sod-seed run in a process: 22.6 -> 14.9 s on the 2-core VM.
+
 The bodies take the particle index as uint64: a prange loop's index is unsigned inside
 its parallel loop but signed when the caller is first typed, so without the cast every
 body compiled twice per scene specification (3-5 s of its 13-17 s)."""
@@ -21,7 +27,8 @@ from sph.bodies import DT_MIN, FROZEN, DONE
 def _permute(a, order, tmp):
     for k in range(order.size):
         tmp[k] = a[order[k]]
-    a[:] = tmp
+    for k in range(order.size):
+        a[k] = tmp[k]
 
 
 @numba.njit
@@ -29,7 +36,8 @@ def _permute2(a, order, tmp):
     for d in range(a.shape[0]):
         for k in range(order.size):
             tmp[k] = a[d, order[k]]
-        a[d, :] = tmp
+        for k in range(order.size):
+            a[d, k] = tmp[k]
 
 
 @numba.njit
@@ -38,7 +46,8 @@ def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, 
     """The cell lists from the keys, and the carried arrays in key order. Independent of
     the scene's terms, so compiled once per process (per precision), not per scene."""
     n = pid.size
-    cell_count[:] = 0
+    for cell in range(cell_count.size):
+        cell_count[cell] = 0
     for i in range(n):
         cell_count[keys[i]] += 1
     total = 0
@@ -50,7 +59,11 @@ def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, 
             break
     else:
         return
-    order = np.argsort(keys, kind="mergesort")
+    order = np.empty(n, dtype=np.int64)  # a counting sort, stable as a mergesort
+    slot = cell_start.copy()
+    for i in range(n):
+        order[slot[keys[i]]] = i
+        slot[keys[i]] += 1
     tmp = np.empty(n, dtype=pos.dtype)
     for a in (pos, vel, acc_old):
         _permute2(a, order, tmp)

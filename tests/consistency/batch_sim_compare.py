@@ -10,7 +10,7 @@ import numpy as np
 
 from sph import batch, cuda, engine
 from studies import scenes
-import sim_yield
+import sim_fixes
 
 SIZES = (70, 100, 140)
 ALPHAS = (1.0, 0.8, 1.2)
@@ -39,5 +39,5 @@ def main():
 
 
 if __name__ == "__main__":
-    sim_yield.install()
+    sim_fixes.install()
     main()

@@ -9,7 +9,7 @@ import numpy as np
 
 from reference import finite_volume, finite_volume_cuda
 from studies import problems
-import sim_yield
+import sim_fixes
 
 CASES = {"sod-muscl": ("sod", "muscl", "mc", ("transmissive",) * 2),
          "toro-3-godunov": ("toro-3", "godunov", "mc", ("transmissive",) * 2),
@@ -32,5 +32,5 @@ def compare(name, loop, cells=20):
 
 
 if __name__ == "__main__":
-    sim_yield.install()
+    sim_fixes.install()
     print(json.dumps({f"{name}/{loop}": compare(name, loop) for name in CASES for loop in ("block", "phases")}))

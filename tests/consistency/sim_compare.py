@@ -14,7 +14,7 @@ from sph import cuda, engine
 from sph.cpu import CpuBackend
 from sph.cuda import CudaBackend
 from studies import scenes
-import sim_yield
+import sim_fixes
 
 CASES = {
     "sod-summation": ("sod", {"n": 200}, "summation", 20),
@@ -122,5 +122,5 @@ def compare(name):
 
 
 if __name__ == "__main__":
-    sim_yield.install()
+    sim_fixes.install()
     print(json.dumps({name: compare(name) for name in sys.argv[1:] or CASES}))
