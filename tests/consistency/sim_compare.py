@@ -17,7 +17,7 @@ from studies import scenes
 import sim_fixes
 
 CASES = {
-    "sod-summation": ("sod", {"n": 200}, "summation", 20),
+    "sod-summation": ("sod", {"n": 200}, "summation", 10),
     "wave-continuity-periodic": ("density-wave", {"n": 100, "terms": ["continuity-density", "momentum", "energy",
                                                                       "monaghan-viscosity", "density-diffusion"]},
                                  "continuity", 10),
