@@ -159,7 +159,9 @@ def make_solver(scheme, flux="hllc", limiter="mc"):
         with bad = -1 or the index of a cell whose density or pressure went non-positive."""
         n = w0.shape[1]
         w = np.empty((3, n + 2 * NG))
-        w[:, NG:NG + n] = w0
+        for q in range(3):  # a loop: numba compiles a slice assignment's shape check in ~4 s
+            for k in range(n):
+                w[q, NG + k] = w0[q, k]
         face = np.empty((3, 2, n + 2))  # per cell (with one ghost each side): left, right face
         flux_at = np.empty((3, n + 1))
         t = 0.0

@@ -4,7 +4,7 @@ Parallel even for small scenes: on the 2-core CI machine the seed scene (800
 particles, 306 steps) takes 0.065 s parallel against 0.116 s serial (median of 15, numba's
 default threading layer; OMP_WAIT_POLICY=passive and the workqueue layer were slower).
 The sort returns early when the cell keys already come out in order (most steps in 1D):
-its argsort and the permutation of 15 arrays were 13% of the seed's time loop.
+its sort and the permutation of 15 arrays were 13% of the seed's time loop.
 
 Compile time is most of a short run's cost (each test, each CLI call, each dask worker
 compiles), so the sort's helpers avoid what numba compiles slowly: slice assignment
