@@ -10,7 +10,7 @@ Compile time is most of a short run's cost (each test, each CLI call, each dask 
 compiles), so the sort's helpers avoid what numba compiles slowly: slice assignment
 (`a[:] = b` compiled its shape-mismatch error path, ~1.2 s a use) and np.argsort's
 mergesort (~3 s); a counting sort over the cells, stable like the mergesort, gives the
-same order. The first sod-seed run in a process: 22.6 -> 14.9 s on the 2-core VM.
+same order. The first sod-seed run in a process: 22.6 -> 14.9-17.5 s on the 2-core VM.
 
 The bodies take the particle index as uint64: a prange loop's index is unsigned inside
 its parallel loop but signed when the caller is first typed, so without the cast every
