@@ -10,8 +10,9 @@ install() before any kernel runs; what the simulated threads compute is unchange
   not there, makes one, unlocked; two threads that both miss make two arrays, and the
   block's threads then write to different "shared" memories (a tree reduction reads
   np.empty's garbage or misses a thread's value). Seen as a Godunov step size off by one
-  reduction, 0.7% in the fields (fv_sim_compare, toro-3 per phase, 1 run in 3 with
-  sys.setswitchinterval(1e-5)); the lookup and the making now hold one lock."""
+  reduction, 0.7% in the fields (fv_sim_compare per phase: with
+  sys.setswitchinterval(1e-5) 4 runs in 9 failed, up to 13%); the lookup and the making
+  now hold one lock (0 runs in 6 failed)."""
 import sys
 import threading
 import time

@@ -41,13 +41,16 @@ def test_the_cpu_sort_is_stable_and_builds_the_cell_lists():
     per = {name: rng.random(n) for name in ("m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "alpha", "dalpha_old")}
     pos, vel, acc_old = (rng.random((1, n)) for _ in range(3))
     pid, kind = np.arange(n, dtype=np.int64), rng.integers(0, 3, n).astype(np.int32)
-    before = {"pos": pos.copy(), "kind": kind.copy(), **{k: v.copy() for k, v in per.items()}}
+    before = {"pos": pos.copy(), "vel": vel.copy(), "acc_old": acc_old.copy(), "kind": kind.copy(),
+              **{k: v.copy() for k, v in per.items()}}
     cell_start, cell_count = np.zeros(ncells, np.int64), np.zeros(ncells, np.int64)
     _sort_by_keys(pid, pos, vel, acc_old, per["m"], per["h"], per["rho"], per["e"], per["p"], per["c"],
                   per["de_old"], per["drho_old"], kind, keys, cell_start, cell_count, per["alpha"], per["dalpha_old"])
     order = np.argsort(keys, kind="stable")
     assert np.array_equal(pid, order)
-    assert np.array_equal(pos, before["pos"][:, order]) and np.array_equal(kind, before["kind"][order])
+    for name, v in (("pos", pos), ("vel", vel), ("acc_old", acc_old)):
+        assert np.array_equal(v, before[name][:, order]), name
+    assert np.array_equal(kind, before["kind"][order])
     for name, v in per.items():
         assert np.array_equal(v, before[name][order]), name
     assert np.array_equal(cell_count, np.bincount(keys, minlength=ncells))
