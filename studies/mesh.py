@@ -50,6 +50,8 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, ba
             method["limiter"] = limiter
         if backend not in ("cpu", "cuda"):
             raise InputError(f"backend = {backend!r}: the mesh solvers run on cpu or cuda")
+        if backend == "cpu" and loop != "auto":  # else a timing labelled "block" would be the CPU's
+            raise InputError(f"loop = {loop!r}: the CPU solvers have one time loop; loop is for backend = 'cuda'")
         run = dict(scheme=solver, flux=flux, limiter=limiter, cfl=cfl, boundary=(problem.boundary, problem.boundary))
         if backend == "cuda":
             from reference import finite_volume_cuda as fv

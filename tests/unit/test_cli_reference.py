@@ -45,3 +45,10 @@ def test_bad_problem_file_exits_2(tmp_path, capsys):
     bad.write_text('kind = "riemann"\ngamma = 0.9\n')
     assert main(["reference", str(bad), "--out", str(tmp_path / "x.nc")]) == 2
     assert "gamma = 0.9" in capsys.readouterr().err
+
+
+def test_a_time_loop_choice_on_the_cpu_is_refused():
+    from studies import mesh, problems
+    from studies.errors import InputError
+    with pytest.raises(InputError, match="loop = 'block': the CPU solvers have one time loop"):
+        mesh.run_reference(problems.load("sod"), "muscl", 100, backend="cpu", loop="block")
