@@ -511,7 +511,8 @@ def make_bodies(dim, kernel, terms, boundary, reach):
             dt = 0.0
         ctl[DT] = dt
 
-    return {"cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
+    return {"spec": (dim, kernel, tuple(sorted(terms)), boundary, reach),
+            "cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": diffusion, "divergence": divergence,
             "density_sums": density_sums, "h_cap": h_cap, "h_next": h_next, "density_store": density_store,

@@ -10,7 +10,8 @@ Compile time is most of a short run's cost (each test, each CLI call, each dask 
 compiles), so the sort's helpers avoid what numba compiles slowly: slice assignment
 (`a[:] = b` compiled its shape-mismatch error path, ~1.2 s a use) and np.argsort's
 mergesort (~3 s); a counting sort over the cells, stable like the mergesort, gives the
-same order. The first sod-seed run in a process: 22.6 -> 14.9-17.5 s on the 2-core VM.
+same order. The first sod-seed run in a process: 22.6 -> 14.9-17.5 s on the 2-core VM,
+and ~3 s once `jit_cache` holds the scene's loops (imports ~2.7 s of it).
 
 The bodies take the particle index as uint64: a prange loop's index is unsigned inside
 its parallel loop but signed when the caller is first typed, so without the cast every
@@ -20,6 +21,7 @@ import inspect
 import numba
 import numpy as np
 
+from sph import jit_cache
 from sph.bodies import DT_MIN, FROZEN, DONE
 
 
@@ -138,6 +140,8 @@ def build(bodies):
                     fail[0] = min(fail[0], codes[i])
             finish(ctl, fail)
 
+    for compiled in (evaluate, run_steps, finish):  # finish: CpuBackend.init calls it from Python
+        jit_cache.install(compiled, bodies["spec"])
     return evaluate, run_steps
 
 

@@ -1,0 +1,67 @@
+"""The on-disk cache of the CPU backend's compiled loops: a load gives the compiled run bit
+for bit, and the key moves with anything the loops are compiled from."""
+import shutil
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+
+import sph
+from sph import cpu, engine, jit_cache
+from sph.bodies import DONE, STEPS
+
+
+def _scene(terms=("summation-density", "momentum", "energy", "monaghan-viscosity")):
+    x = np.linspace(0.0, 1.0, 40)
+    rho = np.where(x < 0.5, 1.0, 0.5)
+    scene = engine.Scene(pos=x[None, :], vel=np.zeros((1, 40)), rho=rho, e=np.full(40, 1.5),
+                         m=rho / 40, h=np.full(40, 0.06), gamma=1.4, t_end=0.1, domain=(0.0, 1.0), terms=terms)
+    scene.validate()
+    return scene
+
+
+def _run(bodies, scene, compiled):
+    be = cpu.CpuBackend(dict(bodies, cpu=compiled), scene.n, engine.STATE)
+    be.load(engine.initial_state(scene))
+    be.init()
+    be.run_steps(500)
+    return be.fetch(("pos", "vel", "rho", "e", "h", "ctl"))
+
+
+def test_a_second_build_loads_the_loops_and_runs_bit_for_bit(tmp_path, monkeypatch):
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+    scene = _scene()
+    bodies = engine.compiled_bodies(scene)
+    first = cpu.build(bodies)
+    compiled = _run(bodies, scene, first)
+    assert sum(first[1].stats.cache_misses.values()) == 1 and not first[1].stats.cache_hits
+    assert len(list(tmp_path.rglob("*run_steps*.nbc"))) == 1
+    second = cpu.build(bodies)
+    loaded = _run(bodies, scene, second)
+    assert sum(second[1].stats.cache_hits.values()) == 1 and not second[1].stats.cache_misses
+    assert sum(second[0].stats.cache_hits.values()) == 1
+    for k in compiled:
+        np.testing.assert_array_equal(loaded[k], compiled[k], err_msg=k)
+    assert compiled["ctl"][DONE] == 1.0 and compiled["ctl"][STEPS] > 10  # ran to t_end
+
+
+def test_the_key_moves_with_the_scene_the_function_and_the_sources(tmp_path):
+    spec = engine.compiled_bodies(_scene())["spec"]
+    key = jit_cache.key_of(spec, "run_steps")
+    assert key == jit_cache.key_of(spec, "run_steps")
+    assert key != jit_cache.key_of(spec, "evaluate")
+    assert key != jit_cache.key_of(engine.compiled_bodies(_scene(("summation-density", "momentum", "energy")))["spec"], "run_steps")
+    copy = tmp_path / "sph"
+    shutil.copytree(Path(sph.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    assert jit_cache.sources_digest(copy) == jit_cache.sources_digest(Path(sph.__file__).parent)
+    kernels = copy / "kernels.py"
+    kernels.write_text(kernels.read_text().replace("2.0", "2.0 ", 1))
+    assert jit_cache.sources_digest(copy) != jit_cache.sources_digest(Path(sph.__file__).parent)
+
+
+def test_it_is_off_when_asked(monkeypatch):
+    monkeypatch.setenv("SPH_VERIFY_JIT_CACHE", "0")
+    compiled = numba.njit(lambda a: a)
+    jit_cache.install(compiled, ("any",))
+    assert not isinstance(compiled._cache, jit_cache._KeyedCache)
