@@ -16,7 +16,7 @@ def physical_flux(rho, v, p, g):
     return rho * v, rho * v * v + p, v * (energy + p)
 
 
-@numba.njit(cache=True)
+@numba.njit  # not cached: numba's cache would keep riemann.py's code as it was (it checks this file only)
 def exact_flux(rl, ul, pl, rr, ur, pr, g):
     """Godunov flux: the exact Riemann solution sampled on the interface (x / t = 0)."""
     rho, u, p = sample_point(0.0, rl, ul, pl, rr, ur, pr, g)

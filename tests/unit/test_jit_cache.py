@@ -1,5 +1,9 @@
-"""The on-disk cache of the CPU backend's compiled loops: a load gives the compiled run bit
-for bit, and the key moves with anything the loops are compiled from."""
+"""What is compiled once and kept on disk: the CPU backend's loops (sph/jit_cache.py) load
+bit for bit and their key moves with anything they are compiled from, and numba's own
+`cache=True` serves only functions it can tell are stale."""
+import importlib
+import inspect
+import pkgutil
 import shutil
 from pathlib import Path
 
@@ -65,3 +69,36 @@ def test_it_is_off_when_asked(monkeypatch):
     compiled = numba.njit(lambda a: a)
     jit_cache.install(compiled, ("any",))
     assert not isinstance(compiled._cache, jit_cache._KeyedCache)
+
+
+def _calls(dispatcher):
+    """The dispatchers a compiled function names: globals, and attributes of modules it names."""
+    func = dispatcher.py_func
+    names = func.__code__.co_names
+    found = []
+    for name in names:
+        value = func.__globals__.get(name)
+        if isinstance(value, numba.core.registry.CPUDispatcher):
+            found.append(value)
+        elif inspect.ismodule(value):
+            found += [getattr(value, n) for n in names
+                      if isinstance(getattr(value, n, None), numba.core.registry.CPUDispatcher)]
+    return found
+
+
+def test_a_function_numba_caches_calls_only_its_own_file():
+    # numba checks only the defining file's stamp, so a cached caller keeps a callee from
+    # another file as it was compiled (reference/fluxes.exact_flux kept riemann.py's old
+    # star state once riemann.py was edited: L1(rho) 0.039 against 0.055 from a clean cache)
+    import reference
+    cached = []
+    for info in pkgutil.iter_modules(reference.__path__):
+        module = importlib.import_module(f"reference.{info.name}")
+        cached += [f for f in vars(module).values()
+                   if isinstance(f, numba.core.registry.CPUDispatcher) and type(f._cache).__name__ == "FunctionCache"
+                   and f.py_func.__module__ == module.__name__]
+    assert len(cached) >= 10
+    for f in cached:
+        for callee in _calls(f):
+            assert callee.py_func.__module__ == f.py_func.__module__, \
+                f"{f.py_func.__module__}.{f.py_func.__name__} is cached and calls {callee.py_func.__module__}.{callee.py_func.__name__}"
