@@ -14,10 +14,12 @@ Each key has an index file of its own: numba numbers a function's data files by 
 the entries of its index, so two processes saving different keys at once could take the
 same data file, and a load would return the other scene's code. One key to a file, and
 writers at once write the same thing (numba writes both files through a rename).
+A save deletes the files of other engine sources or numba settings in its folder.
 SPH_VERIFY_JIT_CACHE=0 turns it off; the files are in sph/__pycache__ (else numba's
 user-wide cache directory) and safe to delete."""
 import hashlib
 import os
+import re
 from functools import lru_cache
 from pathlib import Path
 
@@ -38,22 +40,51 @@ def _package_digest():
     return sources_digest(Path(__file__).parent)
 
 
+def build_tag():
+    """What every key shares: the sources of this package, numba's version and the compile
+    options read from its config. Part of the file names, so files of other tags can go."""
+    c = numba.config
+    parts = (_package_digest(), numba.__version__, c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT)
+    return hashlib.sha256(repr(parts).encode()).hexdigest()[:12]
+
+
 def key_of(spec, name):
     """The cache key of the compiled function `name` for the scene specification `spec`."""
-    c = numba.config
-    parts = (spec, name, _package_digest(), numba.__version__, c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT)
-    return hashlib.sha256(repr(parts).encode()).hexdigest()
+    return hashlib.sha256(repr((spec, name, build_tag())).encode()).hexdigest()
+
+
+_FILE = re.compile(r"-([0-9a-f]{12})-[0-9a-f]{16}\.(?:[0-9]+\.nbc|nbi)$")
+
+
+def prune(folder, tag):
+    """Delete this cache's files of other tags in `folder` (an edit to the engine would
+    otherwise leave ~10 MB behind a suite run). A process still using one loses only a
+    load: numba reads a missing index as empty and a missing data file as a miss."""
+    for path in Path(folder).glob("*.nb[ic]"):
+        match = _FILE.search(path.name)
+        if match and match.group(1) != tag:
+            path.unlink(missing_ok=True)
+
+
+_PRUNED = set()
 
 
 class _KeyedCache(FunctionCache):
-    def __init__(self, py_func, key):
+    def __init__(self, py_func, spec):
         super().__init__(py_func)
-        self._key = key
-        self._cache_file = IndexDataCacheFile(self._cache_path, f"{self._impl.filename_base}-{key[:24]}",
+        self._tag = build_tag()
+        self._key = key_of(spec, py_func.__qualname__)
+        self._cache_file = IndexDataCacheFile(self._cache_path, f"{self._impl.filename_base}-{self._tag}-{self._key[:16]}",
                                               self._impl.locator.get_source_stamp())
 
     def _index_key(self, sig, codegen):
         return (sig, codegen.magic_tuple(), self._key)
+
+    def save_overload(self, sig, data):
+        super().save_overload(sig, data)
+        if self._cache_path not in _PRUNED:
+            _PRUNED.add(self._cache_path)
+            prune(self._cache_path, self._tag)
 
 
 def enabled():
@@ -63,4 +94,4 @@ def enabled():
 def install(dispatcher, spec):
     """Give `dispatcher` (not yet compiled) the keyed cache for `spec`."""
     if enabled():
-        dispatcher._cache = _KeyedCache(dispatcher.py_func, key_of(spec, dispatcher.py_func.__qualname__))
+        dispatcher._cache = _KeyedCache(dispatcher.py_func, spec)

@@ -38,7 +38,12 @@ def test_a_second_build_loads_the_loops_and_runs_bit_for_bit(tmp_path, monkeypat
     scene = _scene()
     bodies = engine.compiled_bodies(scene)
     first = cpu.build(bodies)
+    folder = Path(first[1]._cache._cache_path)
+    folder.mkdir(parents=True, exist_ok=True)
+    stale = folder / "cpu.build.locals.run_steps-120.py311-0123456789ab-0123456789abcdef.1.nbc"
+    stale.write_bytes(b"an older engine's loop")
     compiled = _run(bodies, scene, first)
+    assert not stale.exists()  # the first save in a folder removes other tags' files
     assert sum(first[1].stats.cache_misses.values()) == 1 and not first[1].stats.cache_hits
     assert len(list(tmp_path.rglob("*run_steps*.nbc"))) == 1
     second = cpu.build(bodies)
@@ -62,6 +67,19 @@ def test_the_key_moves_with_the_scene_the_function_and_the_sources(tmp_path):
     kernels = copy / "kernels.py"
     kernels.write_text(kernels.read_text().replace("2.0", "2.0 ", 1))
     assert jit_cache.sources_digest(copy) != jit_cache.sources_digest(Path(sph.__file__).parent)
+
+
+def test_pruning_removes_only_this_caches_files_of_other_tags(tmp_path):
+    tag = jit_cache.build_tag()
+    names = [f"cpu.build.locals.evaluate-98.py311-{tag}-{'a' * 16}.1.nbc",
+             f"cpu.build.locals.evaluate-98.py311-{tag}-{'a' * 16}.nbi",
+             "fluxes.hllc_flux-28.py311.1.nbc", "fluxes.hllc_flux-28.py311.nbi", "cpu.cpython-311.pyc"]
+    old = [f"cpu.build.locals.evaluate-97.py311-{'0' * 12}-{'a' * 16}.1.nbc",
+           f"bodies.make_bodies.locals.finish-490.py311-{'f' * 12}-{'b' * 16}.nbi"]
+    for name in names + old:
+        (tmp_path / name).write_bytes(b"x")
+    jit_cache.prune(tmp_path, tag)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
 
 
 def test_it_is_off_when_asked(monkeypatch):
