@@ -7,8 +7,8 @@ hashes the closure's contents, and a dispatcher pickles with a per-process uuid,
 process would miss. Nor does numba notice a change in another file, and the loops compile
 in code from bodies.py, kernels.py and physics.py. The key here is the scene's compile key,
 the bytes of every module of this package, numba's version and the compile options read
-from its config; numba adds the CPU and its features, and drops the entry when cpu.py's
-own stamp changes.
+from its config; numba adds the signature (so the precision), the CPU and its features,
+and drops an entry when the stamp of the file defining the function changes.
 
 Each key has an index file of its own: numba numbers a function's data files by counting
 the entries of its index, so two processes saving different keys at once could take the
