@@ -4,14 +4,17 @@ For the seed scene and for the Sod-type scene at the particle counts asked for: 
 median, minimum and maximum of the time loop over repeats (JIT excluded), steps,
 seconds per step and particle-steps per second, the JIT compile time of the first
 run against a cached one, and L1(rho) against the exact solution: the accuracy each
-storage precision buys. Prints a table and writes a dataset."""
+storage precision buys. Prints a table and writes a dataset. On the CPU the first run
+loads a scene's loops from the disk cache where an earlier process left them
+(sph/jit_cache.py; the dataset's attr `cpu_disk_cache` says whether it was on):
+SPH_VERIFY_JIT_CACHE=0 gives the compile time itself."""
 import platform
 import statistics
 
 import numpy as np
 import xarray as xr
 
-from sph import engine
+from sph import engine, jit_cache
 from studies import norms, particles, scenes
 from studies.errors import InputError
 
@@ -66,12 +69,15 @@ def dataset(rows, repeats):
     data["precision"] = ("case", np.array([r["precision"] for r in rows], dtype=object))
     return xr.Dataset(data, coords={"case": cases},
                       attrs={"device": rows[0]["device"], "backend": rows[0]["backend"], "repeats": repeats,
-                             "host": platform.node(), "statistic": "time loop, JIT excluded"})
+                             "host": platform.node(), "statistic": "time loop, JIT excluded",
+                             "cpu_disk_cache": "on" if jit_cache.enabled() else "off"})
 
 
 def run(args):
     rows = measure(args.backend, args.n, args.repeats, args.precision)
-    print(f"backend {rows[0]['backend']} on {rows[0]['device']}; time loop over {args.repeats} repeats")
+    disk = f"; JIT s: compile or load from the disk cache ({'on' if jit_cache.enabled() else 'off'})" \
+        if rows[0]["backend"] == "cpu" else ""
+    print(f"backend {rows[0]['backend']} on {rows[0]['device']}; time loop over {args.repeats} repeats{disk}")
     print(f"{'case':22s} {'particles':>9s} {'steps':>6s} {'median s':>9s} {'min s':>9s} {'max s':>9s} "
           f"{'ms/step':>8s} {'particle-steps/s':>17s} {'JIT s':>6s} {'cached':>8s} {'L1(rho)':>10s}")
     for r in rows:
