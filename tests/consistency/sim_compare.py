@@ -71,7 +71,8 @@ def compare(name):
     bodies = engine.compiled_bodies(scene)
     host = engine.initial_state(scene)
     out = {}
-    for key in ("cpu",) + PATHS[name]:
+    # the CPU last: by then the suite has often compiled the scene's CPU loops (sph/jit_cache.py)
+    for key in PATHS[name] + ("cpu",):
         if key == "cpu":
             be = CpuBackend(bodies, scene.n, engine.STATE)
         else:
