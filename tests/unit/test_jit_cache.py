@@ -35,6 +35,7 @@ def _run(bodies, scene, compiled):
 
 def test_a_second_build_loads_the_loops_and_runs_bit_for_bit(tmp_path, monkeypatch):
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("SPH_VERIFY_JIT_CACHE", "1")  # on even where the suite runs with it off
     scene = _scene()
     bodies = engine.compiled_bodies(scene)
     first = cpu.build(bodies)
