@@ -92,6 +92,11 @@ def enabled():
 
 
 def install(dispatcher, spec):
-    """Give `dispatcher` (not yet compiled) the keyed cache for `spec`."""
+    """Give `dispatcher` (not yet compiled) the keyed cache for `spec`; where numba finds
+    no folder it can write to, it compiles as before."""
     if enabled():
-        dispatcher._cache = _KeyedCache(dispatcher.py_func, spec)
+        try:
+            dispatcher._cache = _KeyedCache(dispatcher.py_func, spec)
+        except RuntimeError as err:  # numba's "no locator available" (read-only install, no home)
+            if "no locator available" not in str(err):
+                raise

@@ -83,6 +83,14 @@ def test_pruning_removes_only_this_caches_files_of_other_tags(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
 
 
+def test_without_a_writable_folder_it_compiles_as_before(monkeypatch):
+    monkeypatch.setenv("SPH_VERIFY_JIT_CACHE", "1")
+    monkeypatch.setattr(jit_cache._KeyedCache._impl_class, "_locator_classes", [])
+    compiled = numba.njit(lambda a: a + 1)
+    jit_cache.install(compiled, ("any",))
+    assert not isinstance(compiled._cache, jit_cache._KeyedCache) and compiled(1) == 2
+
+
 def test_it_is_off_when_asked(monkeypatch):
     monkeypatch.setenv("SPH_VERIFY_JIT_CACHE", "0")
     compiled = numba.njit(lambda a: a)
