@@ -511,7 +511,8 @@ def make_bodies(dim, kernel, terms, boundary, reach):
             dt = 0.0
         ctl[DT] = dt
 
-    return {"spec": (dim, kernel, tuple(sorted(terms)), boundary, reach),
+    # what the code depends on (the mode: free and open ends compile alike), the disk cache's key
+    return {"spec": (dim, kernel, tuple(sorted(terms)), mode, reach),
             "cell_of": cell_of, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": diffusion, "divergence": divergence,

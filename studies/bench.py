@@ -62,6 +62,10 @@ def measure(backend, ns, repeats, precisions=("float64",)):
     return rows
 
 
+def _disk_cache():
+    return "on" if jit_cache.enabled() else "off"
+
+
 def dataset(rows, repeats):
     cases = [r["case"] for r in rows]
     data = {k: ("case", np.array([r[k] for r in rows])) for k in rows[0]
@@ -70,13 +74,12 @@ def dataset(rows, repeats):
     return xr.Dataset(data, coords={"case": cases},
                       attrs={"device": rows[0]["device"], "backend": rows[0]["backend"], "repeats": repeats,
                              "host": platform.node(), "statistic": "time loop, JIT excluded",
-                             "cpu_disk_cache": "on" if jit_cache.enabled() else "off"})
+                             "cpu_disk_cache": _disk_cache()})
 
 
 def run(args):
     rows = measure(args.backend, args.n, args.repeats, args.precision)
-    disk = f"; JIT s: compile or load from the disk cache ({'on' if jit_cache.enabled() else 'off'})" \
-        if rows[0]["backend"] == "cpu" else ""
+    disk = f"; JIT s: compile or load from the disk cache ({_disk_cache()})" if rows[0]["backend"] == "cpu" else ""
     print(f"backend {rows[0]['backend']} on {rows[0]['device']}; time loop over {args.repeats} repeats{disk}")
     print(f"{'case':22s} {'particles':>9s} {'steps':>6s} {'median s':>9s} {'min s':>9s} {'max s':>9s} "
           f"{'ms/step':>8s} {'particle-steps/s':>17s} {'JIT s':>6s} {'cached':>8s} {'L1(rho)':>10s}")

@@ -10,6 +10,7 @@ from pathlib import Path
 import numba
 import numpy as np
 import pytest
+from numba.core.caching import FunctionCache
 
 import sph
 from sph import cpu, engine, jit_cache
@@ -62,6 +63,9 @@ def test_the_key_moves_with_the_scene_the_function_and_the_sources(tmp_path):
     assert key == jit_cache.key_of(spec, "run_steps")
     assert key != jit_cache.key_of(spec, "evaluate")
     assert key != jit_cache.key_of(engine.compiled_bodies(_scene(("summation-density", "momentum", "energy")))["spec"], "run_steps")
+    # free and open ends compile alike, so they share a key whichever a process met first
+    free, open_ends = (engine.B.make_bodies(1, "cubic", frozenset(_scene().terms), b, 4)["spec"] for b in ("free", "open"))
+    assert free == open_ends
     copy = tmp_path / "sph"
     shutil.copytree(Path(sph.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
     assert jit_cache.sources_digest(copy) == jit_cache.sources_digest(Path(sph.__file__).parent)
@@ -122,7 +126,7 @@ def test_a_function_numba_caches_calls_only_its_own_file():
     for info in pkgutil.iter_modules(reference.__path__):
         module = importlib.import_module(f"reference.{info.name}")
         cached += [f for f in vars(module).values()
-                   if isinstance(f, numba.core.registry.CPUDispatcher) and type(f._cache).__name__ == "FunctionCache"
+                   if isinstance(f, numba.core.registry.CPUDispatcher) and type(f._cache) is FunctionCache
                    and f.py_func.__module__ == module.__name__]
     assert len(cached) >= 10
     for f in cached:
