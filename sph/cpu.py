@@ -66,10 +66,13 @@ def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, 
     for i in range(n):
         order[slot[keys[i]]] = i
         slot[keys[i]] += 1
-    tmp = np.empty(n, dtype=pos.dtype)
-    for a in (pos, vel, acc_old):
-        _permute2(a, order, tmp)
-    for a in (m, h, rho, e, p, c, de_old, drho_old, alpha, dalpha_old):
+    tmp = np.empty(n, dtype=np.float64)  # holds a float32 exactly too
+    _permute2(pos, order, tmp)  # the accumulated fields (float64 in every precision) apart:
+    _permute2(vel, order, tmp)  # numba iterates over a tuple of one array type only
+    _permute2(acc_old, order, tmp)
+    for a in (rho, e, alpha):
+        _permute(a, order, tmp)
+    for a in (m, h, p, c, de_old, drho_old, dalpha_old):
         _permute(a, order, tmp)
     _permute(pid, order, np.empty(n, dtype=pid.dtype))
     _permute(kind, order, np.empty(n, dtype=kind.dtype))

@@ -18,9 +18,13 @@ TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monag
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(B.BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
-# float32 stores the particle fields in 4 bytes (half the memory traffic); the arithmetic
-# stays float64, and time, the time step and the grid stay float64 in every precision
+# float32 stores in 4 bytes the fields a step recomputes or only reads (m, h, p, c, the
+# rates); the arithmetic, time, the time step, the grid and the fields a step adds to stay
+# float64: a float32 coordinate near 0.5 is off by up to 6% of the spacing of 1e6 particles
+# on a unit tube (two of 1e7 coincide), and an increment to e or v below half a unit in its
+# last place, as a step's is at such resolution, would be lost
 PRECISIONS = ("float64", "float32")
+ACCUMULATED = ("pos", "vel", "rho", "e", "alpha")
 STATE = B.STATE
 
 
@@ -63,7 +67,7 @@ class Scene:
     alpha_min: float = 0.1      # viscosity switch: the floor alpha decays to
     switch_sigma: float = 0.1   # viscosity switch: decay rate in units of c / h
     eta: float = 1.2            # adaptive h: h = eta (m / rho)^(1 / dim)
-    precision: str = "float64"  # storage of the particle fields (PRECISIONS)
+    precision: str = "float64"  # storage of the fields not ACCUMULATED (PRECISIONS)
     frozen: np.ndarray = None
     name: str = "scene"
     full_domain_particles: int = 0  # the fluid count without trimming (0: not trimmed)
@@ -191,7 +195,7 @@ def initial_state(scene):
     fields = {"pos": scene.pos, "vel": scene.vel, "m": scene.m, "h": scene.h, "rho": rho, "e": scene.e,
               "p": p, "c": np.sqrt(scene.gamma * p / rho), "alpha": np.full(n, float(scene.alpha)),
               "omega": np.ones(n)}
-    state = {k: np.array(v, real, copy=True) for k, v in fields.items()}
+    state = {k: np.array(v, field_dtype(k, scene.precision), copy=True) for k, v in fields.items()}
     state.update({
         "pid": np.arange(n, dtype=np.int64), "acc": z((dim, n)), "acc_old": z((dim, n)),
         "de": z(n), "de_old": z(n), "drho": z(n), "drho_old": z(n),
@@ -201,6 +205,11 @@ def initial_state(scene):
         "fail": np.array([B.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
         "par": np.array([float(getattr(scene, name)) for name in B.PAR])})
     return {k: state[k] for k in STATE}
+
+
+def field_dtype(field, precision):
+    """The dtype a real particle field is stored in at a precision (ACCUMULATED: float64)."""
+    return np.dtype(np.float64 if field in ACCUMULATED else precision)
 
 
 _BODIES = {}

@@ -30,14 +30,14 @@ BYTES_WRITTEN = {
     "advance": ("pos", "vel", "acc_old", "e", "de_old"), "keys": ("keys",), "count": (),
     "scan": (), "scatter": ("order",), "gather": B.PERMUTED, "density": ("rho", "p", "c"),
     "forces": ("acc", "de", "dt_i"), "reduce_dt": (), "correct": ("vel", "e"), "finish": ()}
-INTEGER_SIZE = {"kind": 4, "pid": 8, "keys": 8, "order": 8}  # the rest hold the precision's reals
+INTEGER_SIZE = {"kind": 4, "pid": 8, "keys": 8, "order": 8}
 # up to about 1e5 particles (block 0 alone sorts in the grid loop: ~100 a thread there)
 GRID_LOOP_BENCH_MAX = 200_000
 
 
 def bytes_per_particle(phase, precision="float64"):
-    real = np.dtype(precision).itemsize
-    return sum(INTEGER_SIZE.get(a, real) for a in BYTES_READ[phase] + BYTES_WRITTEN[phase])
+    return sum(INTEGER_SIZE.get(a) or engine.field_dtype(a, precision).itemsize
+               for a in BYTES_READ[phase] + BYTES_WRITTEN[phase])
 
 
 def copy_bandwidth(nbytes=2 << 30, repeats=20):

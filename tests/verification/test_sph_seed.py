@@ -37,11 +37,11 @@ def test_summation_density_is_accurate_and_clean(seed_runs):
 
 def test_float32_storage_costs_little_accuracy_on_the_seed(seed_runs):
     """float32 fields carry 7 digits; the seed's L1 (6.5e-3, set by the method) must not
-    move by more than 0.1% of itself, and the fields stay float32 to the output."""
+    move by more than 0.1% of itself, and the stored fields reach the output as stored."""
     problem, runs = seed_runs
     _, method = scenes.method_for("sod-seed", {"precision": "float32"})
     sol, result = particles.run_sph(problem, method, backend="cpu")
-    assert result["state"]["rho"].dtype == np.float32
+    assert result["state"]["p"].dtype == np.float32 and result["state"]["rho"].dtype == np.float64
     l1_64 = norms.errors(runs["summation"][0], problem)["L1"]["rho"]
     assert abs(norms.errors(sol, problem)["L1"]["rho"] - l1_64) <= 1e-3 * l1_64
 
