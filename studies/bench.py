@@ -26,7 +26,8 @@ def add_parser(sub):
                    help="also time the Sod scene at these particle counts")
     b.add_argument("--repeats", type=int, default=7)
     b.add_argument("--precision", nargs="+", default=["float64"], choices=engine.PRECISIONS,
-                   help="storage of the particle fields (arithmetic is float64 in both)")
+                   help="storage of the fields a step recomputes (positions, velocities, density, "
+                        "energy and the arithmetic stay float64)")
     b.add_argument("--split-n", type=float, nargs="*", default=[1e3, 1e4, 1e5, 1e6, 1e7],
                    help="CUDA only: particle counts for the per-kernel split of one step")
     b.add_argument("--out", help="write the benchmark dataset here (netCDF)")

@@ -32,7 +32,7 @@ case "${1:-1}" in
 # wanted first): seed agreement, the 1e7 split with its same-run baselines,
 # the mesh solver's loops, the grid loop's phases at 10000 particles
 (time timeout 90 python3 -m studies.gpu_check $OUT/full --seed-only) > $OUT/full.log 2>&1; snap
-timeout 80 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --precision float64 float32 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1; snap
+timeout 90 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --precision float64 float32 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1; snap
 # one cell to a support, as before session 19 (HEAD has four): the 1e7 split in the same call
 reach_copy 1
 (cd /tmp/reach1 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_reach1.nc) > $OUT/split_reach1.log 2>&1; snap
