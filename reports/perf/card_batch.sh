@@ -29,16 +29,17 @@ git rev-parse HEAD > $OUT/commit.txt 2>&1; snap
 case "${1:-1}" in
 0)
 # a short lease (under ~350 s; a call cut short still brings back the steps done, most
-# wanted first): seed agreement, the 1e7 split with its same-run baselines,
-# the mesh solver's loops, the grid loop's phases at 10000 particles
+# wanted first): seed agreement, the 1e7 split, the grid loop's phases,
+# the 1e7 split's same-run baselines, the mesh solver's loops
 (time timeout 90 python3 -m studies.gpu_check $OUT/full --seed-only) > $OUT/full.log 2>&1; snap
 timeout 90 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --precision float64 float32 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1; snap
+# the grid loop's phases (clock marks) on sod-seed and at 10000 particles
+timeout 60 python3 -m studies.bench_grid --n 10000 --out $OUT/grid.nc > $OUT/grid.log 2>&1; snap
 # one cell to a support, as before session 19 (HEAD has four): the 1e7 split in the same call
 reach_copy 1
 (cd /tmp/reach1 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_reach1.nc) > $OUT/split_reach1.log 2>&1; snap
 (cd .base && PYTHONPATH=/tmp/site:. timeout 60 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --out $OUT/split_base.nc) > $OUT/split_base.log 2>&1; snap
 timeout 80 python3 -m studies.cli bench-mesh sod --cells 400 800 3200 --run cpu cuda-block cuda-phases --out $OUT/mesh.nc > $OUT/mesh.log 2>&1; snap
-timeout 60 python3 -m studies.bench_grid --n 10000 --out $OUT/grid.nc > $OUT/grid.log 2>&1; snap
 ;;
 1)
 # CUDA against the CPU twin, seed and every scene
