@@ -67,8 +67,10 @@ def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, 
         order[slot[keys[i]]] = i
         slot[keys[i]] += 1
     tmp = np.empty(n, dtype=np.float64)  # holds a float32 exactly too
-    _permute2(pos, order, tmp)  # the accumulated fields (float64 in every precision) apart:
-    _permute2(vel, order, tmp)  # numba iterates over a tuple of one array type only
+    # numba iterates over a tuple of one array type only, and the accumulated fields
+    # (engine.ACCUMULATED) are float64 in every precision: they go apart
+    for a in (pos, vel):
+        _permute2(a, order, tmp)
     _permute2(acc_old, order, tmp)
     for a in (rho, e, alpha):
         _permute(a, order, tmp)

@@ -40,12 +40,15 @@ def _package_digest():
     return sources_digest(Path(__file__).parent)
 
 
+TAG_DIGITS, KEY_DIGITS = 12, 16  # of the tag and the key in a file's name
+
+
 def build_tag():
     """What every key shares: the sources of this package, numba's version and the compile
     options read from its config. Part of the file names, so files of other tags can go."""
     c = numba.config
     parts = (_package_digest(), numba.__version__, c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT)
-    return hashlib.sha256(repr(parts).encode()).hexdigest()[:12]
+    return hashlib.sha256(repr(parts).encode()).hexdigest()[:TAG_DIGITS]
 
 
 def key_of(spec, name):
@@ -53,7 +56,7 @@ def key_of(spec, name):
     return hashlib.sha256(repr((spec, name, build_tag())).encode()).hexdigest()
 
 
-_FILE = re.compile(r"-([0-9a-f]{12})-[0-9a-f]{16}\.(?:[0-9]+\.nbc|nbi)$")
+_FILE = re.compile(rf"-([0-9a-f]{{{TAG_DIGITS}}})-[0-9a-f]{{{KEY_DIGITS}}}\.(?:[0-9]+\.nbc|nbi)$")
 
 
 def prune(folder, tag):
@@ -74,7 +77,7 @@ class _KeyedCache(FunctionCache):
         super().__init__(py_func)
         self._tag = build_tag()
         self._key = key_of(spec, py_func.__qualname__)
-        self._cache_file = IndexDataCacheFile(self._cache_path, f"{self._impl.filename_base}-{self._tag}-{self._key[:16]}",
+        self._cache_file = IndexDataCacheFile(self._cache_path, f"{self._impl.filename_base}-{self._tag}-{self._key[:KEY_DIGITS]}",
                                               self._impl.locator.get_source_stamp())
 
     def _index_key(self, sig, codegen):

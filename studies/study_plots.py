@@ -72,10 +72,12 @@ def pareto(ds, path, metric="L1_rho"):
         wall = ds.wall_s.sel(sel).values
         colour = plots.COLOURS[k % len(plots.COLOURS)]
         ax.loglog(wall, err, "o-", color=colour, label=label, ms=4)
+        # labels above right and below left by turns: lines may meet at a point
+        offset, align = ((3, 2), "left") if k % 2 == 0 else ((-3, -8), "right")
         for n, w, e in zip(ds.resolution.values, wall, err):
-            if np.isfinite(w) and np.isfinite(e):  # above right and below left by turns: lines may meet
-                ax.annotate(str(n), (w, e), fontsize=6, color=colour, xytext=(3, 2) if k % 2 == 0 else (-3, -8),
-                            ha="left" if k % 2 == 0 else "right", textcoords="offset points")
+            if np.isfinite(w) and np.isfinite(e):
+                ax.annotate(str(n), (w, e), fontsize=6, color=colour, xytext=offset, ha=align,
+                            textcoords="offset points")
     ax.set_xlabel(f"time loop wall seconds (median; {ds.attrs['devices']})")
     ax.set_ylabel(metric.replace("_", "(") + ")")
     ax.set_title(f"{ds.attrs['study']}: error against cost")

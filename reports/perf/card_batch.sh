@@ -28,9 +28,9 @@ nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv 
 git rev-parse HEAD > $OUT/commit.txt 2>&1; snap
 case "${1:-1}" in
 0)
-# a short lease (under ~350 s; a call cut short still brings back the steps done, most
-# wanted first): seed agreement, the 1e7 split, the grid loop's phases,
-# the 1e7 split's same-run baselines, the mesh solver's loops
+# a short lease (~450 s at most, each step under its own timeout; a call cut short still
+# brings back the steps done, most wanted first): seed agreement, the 1e7 split, the grid
+# loop's phases, the 1e7 split's same-run baselines, the mesh solver's loops
 (time timeout 90 python3 -m studies.gpu_check $OUT/full --seed-only) > $OUT/full.log 2>&1; snap
 timeout 90 python3 -m studies.cli bench --backend cuda --repeats 3 --split-n 1e7 --precision float64 float32 --out $OUT/split_main.nc > $OUT/split_main.log 2>&1; snap
 # the grid loop's phases (clock marks) on sod-seed and at 10000 particles

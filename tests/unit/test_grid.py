@@ -33,13 +33,18 @@ def test_a_periodic_box_needs_three_supports(supports, ok):
             engine._grid(scene)
 
 
-def test_the_cpu_sort_is_stable_and_builds_the_cell_lists():
+@pytest.mark.parametrize("precision", engine.PRECISIONS)
+def test_the_cpu_sort_is_stable_and_builds_the_cell_lists(precision):
     from sph.cpu import _sort_by_keys
     rng = np.random.default_rng(3)
     n, ncells = 500, 37
     keys = rng.integers(0, ncells, n)  # many ties: a stable sort keeps their order
-    per = {name: rng.random(n) for name in ("m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "alpha", "dalpha_old")}
-    pos, vel, acc_old = (rng.random((1, n)) for _ in range(3))
+
+    def real(name, shape):  # stored as the engine stores it (float32 mixes two dtypes)
+        return rng.random(shape).astype(engine.field_dtype(name, precision))
+
+    per = {name: real(name, n) for name in ("m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "alpha", "dalpha_old")}
+    pos, vel, acc_old = (real(name, (1, n)) for name in ("pos", "vel", "acc_old"))
     pid, kind = np.arange(n, dtype=np.int64), rng.integers(0, 3, n).astype(np.int32)
     before = {"pos": pos.copy(), "vel": vel.copy(), "acc_old": acc_old.copy(), "kind": kind.copy(),
               **{k: v.copy() for k, v in per.items()}}
