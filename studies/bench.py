@@ -72,10 +72,11 @@ def dataset(rows, repeats):
     data = {k: ("case", np.array([r[k] for r in rows])) for k in rows[0]
             if k not in ("case", "device", "backend", "precision")}
     data["precision"] = ("case", np.array([r["precision"] for r in rows], dtype=object))
-    return xr.Dataset(data, coords={"case": cases},
-                      attrs={"device": rows[0]["device"], "backend": rows[0]["backend"], "repeats": repeats,
-                             "host": platform.node(), "statistic": "time loop, JIT excluded",
-                             "cpu_disk_cache": _disk_cache()})
+    attrs = {"device": rows[0]["device"], "backend": rows[0]["backend"], "repeats": repeats,
+             "host": platform.node(), "statistic": "time loop, JIT excluded"}
+    if rows[0]["backend"] == "cpu":  # the disk cache holds the CPU loops only
+        attrs["cpu_disk_cache"] = _disk_cache()
+    return xr.Dataset(data, coords={"case": cases}, attrs=attrs)
 
 
 def run(args):
