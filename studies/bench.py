@@ -37,14 +37,15 @@ def add_parser(sub):
 def _cases(ns, precision):
     yield "sod-seed", scenes.method_for("sod-seed", {"precision": precision})
     for n in ns:
-        if n < 2:
-            raise InputError(f"n = {n}: must be >= 2")
         yield f"sod n={n}", scenes.method_for("sod", {"n": n, "precision": precision})
 
 
 def measure(backend, ns, repeats, precisions=("float64",)):
     if repeats < 1:
         raise InputError(f"repeats = {repeats}: must be >= 1")
+    for n in ns:  # before any run: bad input costs no time
+        if n < 2:
+            raise InputError(f"n = {n}: must be >= 2")
     rows = []
     for precision in precisions:
         for name, (problem, method) in _cases(ns, precision):
