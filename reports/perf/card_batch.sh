@@ -4,7 +4,8 @@
 # (CUDA against the CPU twin, the pair-loop changes' step split), then `card_batch.sh 2`
 # (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so
 # a short lease still brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from
-# the repo root; packs what it writes in $OUT/batch.tgz. Three copies go along, made beforehand and named in the run's carry with ".whl":
+# the repo root; packs what it writes in $OUT/batch.tgz. Three copies go along, made beforehand and named in the run's carry with ".whl"
+# (the h5netcdf wheel: pip download --no-deps -d .whl h5netcdf; part 0 needs only .whl and .base):
 #   .next  the candidate, branch warp-sync:
 #          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
