@@ -6,7 +6,8 @@
 # a short lease still brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from
 # the repo root; packs what it writes in $OUT/batch.tgz. Three copies go along, made beforehand and named in the run's carry with ".whl"
 # (the h5netcdf wheel: pip download --no-deps -d .whl h5netcdf; part 0 needs only .whl and .base):
-#   .next  the candidate, branch warp-sync:
+#   .next  the candidate, branch warp-sync (it never landed: a fresh clone lacks it, and
+#          part 2's two .next steps fail until it is remade):
 #          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 #   .base  main before the unsigned-index merge (a08c5f6), the same way
