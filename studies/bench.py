@@ -81,6 +81,9 @@ def dataset(rows, repeats):
 
 
 def run(args):
+    for n in args.split_n:  # named before the time-loop rows run, as --n is
+        if n < 2 or n != int(n):
+            raise InputError(f"split-n = {n:g}: must be a whole number >= 2")
     rows = measure(args.backend, args.n, args.repeats, args.precision)
     disk = f"; JIT s: compile or load from the disk cache ({_disk_cache()})" if rows[0]["backend"] == "cpu" else ""
     print(f"backend {rows[0]['backend']} on {rows[0]['device']}; time loop over {args.repeats} repeats{disk}")

@@ -23,7 +23,8 @@ def test_bench_writes_consistent_rows(tmp_path, capsys):
     assert float(ds.l1_rho[0]) == pytest.approx(SEED_L1_RHO, rel=1e-4)
 
 
-@pytest.mark.parametrize("args,field", [(["--repeats", "0"], "repeats = 0"), (["--n", "1"], "n = 1")])
+@pytest.mark.parametrize("args,field", [(["--repeats", "0"], "repeats = 0"), (["--n", "1"], "n = 1"),
+                                        (["--split-n", "1e3", "0.5"], "split-n = 0.5")])
 def test_bench_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, args, field):
     assert main(["bench", "--backend", "cpu", "--out", str(tmp_path / "b.nc")] + args) == 2
     err = capsys.readouterr().err.strip()
