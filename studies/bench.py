@@ -40,12 +40,17 @@ def _cases(ns, precision):
         yield f"sod n={n}", scenes.method_for("sod", {"n": n, "precision": precision})
 
 
+def _check(args):
+    """Bad input is named before any run, not after the seed's."""
+    if args.repeats < 1:
+        raise InputError(f"repeats = {args.repeats}: must be >= 1")
+    for field, counts in (("n", args.n), ("split-n", args.split_n)):
+        for n in counts:
+            if n < 2 or n != int(n):
+                raise InputError(f"{field} = {n:g}: must be a whole number >= 2")
+
+
 def measure(backend, ns, repeats, precisions=("float64",)):
-    if repeats < 1:
-        raise InputError(f"repeats = {repeats}: must be >= 1")
-    for n in ns:  # before any run: bad input costs no time
-        if n < 2:
-            raise InputError(f"n = {n}: must be >= 2")
     rows = []
     for precision in precisions:
         for name, (problem, method) in _cases(ns, precision):
@@ -81,9 +86,7 @@ def dataset(rows, repeats):
 
 
 def run(args):
-    for n in args.split_n:  # named before the time-loop rows run, as --n is
-        if n < 2 or n != int(n):
-            raise InputError(f"split-n = {n:g}: must be a whole number >= 2")
+    _check(args)
     rows = measure(args.backend, args.n, args.repeats, args.precision)
     disk = f"; JIT s: compile or load from the disk cache ({_disk_cache()})" if rows[0]["backend"] == "cpu" else ""
     print(f"backend {rows[0]['backend']} on {rows[0]['device']}; time loop over {args.repeats} repeats{disk}")
