@@ -12,8 +12,10 @@ import sys
 
 def main(threads, repeats=7):
     from sph import cuda as sph_cuda
-    sph_cuda.SCAN_THREADS = threads
-    sph_cuda.ONE_BLOCK_JIT = {"launch_bounds": (threads,)}
+    from sph import cuda_loops, cuda_reduce, cuda_sort
+    for module in (sph_cuda, cuda_loops, cuda_reduce, cuda_sort):  # each reads it when first compiled
+        module.SCAN_THREADS = threads
+    cuda_loops.ONE_BLOCK_JIT = {"launch_bounds": (threads,)}
     sph_cuda.SMALL_SCENE_LOOP = "block"
     from sph import engine
     from studies import scenes
@@ -22,7 +24,7 @@ def main(threads, repeats=7):
     first = engine.run(scene, backend="cuda")
     walls = [engine.run(scene, backend="cuda")["wall_s"] for _ in range(repeats)]
     built = engine.compiled_bodies(scene)["cuda"]
-    loop, forces = sph_cuda.resources(built[-3]), sph_cuda.resources(built[2])  # k_block_loop, k_forces
+    loop, forces = sph_cuda.resources(built["k_block_loop"]), sph_cuda.resources(built["k_forces"])
     print(f"threads {threads:5d}  steps {first['steps']}  time loop median {statistics.median(walls) * 1e3:8.3f} ms "
           f"(min {min(walls) * 1e3:.3f}, max {max(walls) * 1e3:.3f})  per step "
           f"{statistics.median(walls) / first['steps'] * 1e6:7.1f} us  loop regs {loop['registers']} "

@@ -12,7 +12,7 @@ import platform
 import numpy as np
 import xarray as xr
 
-from sph import bodies as B
+from sph import state as S
 from sph import engine
 from studies import scenes
 from studies.io.errors import InputError, script
@@ -48,7 +48,7 @@ def measure(name, over, steps, warmup=5):
     from sph import cuda as sph_cuda
     scene = scenes.build(*scenes.method_for(name, over))
     host = engine.initial_state(scene)
-    host["ctl"][B.T_END] = 1e30  # a fixed number of steps; the dt floor stays the scene's
+    host["ctl"][S.T_END] = 1e30  # a fixed number of steps; the dt floor stays the scene's
     engine.make_backend("cuda", scene)  # says so where there is no GPU
     be = sph_cuda.CudaBackend(engine.compiled_bodies(scene), scene.n, stamped=True)
     if be.loop != "grid":
@@ -61,7 +61,7 @@ def measure(name, over, steps, warmup=5):
         raise SystemExit(f"error: the grid loop cannot launch on this machine ({be.device}); no clock marks")
     marks = be.stamp_steps(steps)
     ctl, fail = be.control()
-    if fail[0] != B.NO_FAIL or ctl[B.DONE] != 0.0:
+    if fail[0] != S.NO_FAIL or ctl[S.DONE] != 0.0:
         raise RuntimeError(f"{name}: the stamped run stopped (fail code {fail[0]}); its marks are void")
     use = sph_cuda.resources(be.k_grid_loop)
     return {"case": f"{name} n={scene.n}", "particles": scene.n, "blocks": be.grid_blocks, "device": be.device,

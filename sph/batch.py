@@ -10,11 +10,9 @@ import time
 
 import numpy as np
 
-from sph import bodies as B
+from sph import state as S
 from sph import engine
 
-PER_CASE = ("grid_f", "grid_i", "ctl", "fail", "par")  # stacked: one row per case
-PER_CELL = ("cell_start", "cell_count")                 # concatenated along cells
 
 
 def batch_key(scene):
@@ -30,7 +28,7 @@ def run_batch(scenes, check_every=64):
     the dict engine.run returns (wall_s: the batch's time loop over the number of cases;
     batch_wall_s, batch_size; loop 'batch') or the SimulationError that stopped it."""
     from numba import cuda
-    from sph.cuda import PERMUTED, SCAN_THREADS, CudaBackend
+    from sph.cuda import SCAN_THREADS, CudaBackend, bare, work
     keys = {batch_key(s) for s in scenes}
     if len(keys) != 1 or None in keys:
         raise engine.SceneError("scenes: a batch needs scenes of one compiled specification, "
@@ -44,25 +42,26 @@ def run_batch(scenes, check_every=64):
         be = CudaBackend(bodies, s.n)
         be.load(engine.initial_state(s))
         be.init()
-        inits.append(be.fetch(B.STATE))
+        inits.append(be.fetch(S.STATE))
     kernel = bodies["cuda"]["k_batch_loop"]
     compile_s = time.perf_counter() - start
     offsets = np.cumsum([0] + [s.n for s in scenes]).astype(np.int64)
     cell_offsets = np.cumsum([0] + [h["cell_count"].size for h in inits]).astype(np.int64)
     dev = {}
-    for name in B.STATE:
+    for name in S.STATE:  # per-case fields stacked, one row a case; the rest concatenated
         parts = [h[name] for h in inits]
-        joined = np.stack(parts) if name in PER_CASE else np.concatenate(parts, axis=-1)
+        joined = np.stack(parts) if name in S.PER_CASE else np.concatenate(parts, axis=-1)
         dev[name] = cuda.to_device(np.ascontiguousarray(joined))
-    spare = {k: cuda.device_array_like(dev[k]) for k in PERMUTED}
+    s = S.record(dev)
+    spare = s._replace(**{k: cuda.device_array_like(dev[k]) for k in S.PERMUTED})
     order = cuda.device_array(int(offsets[-1]), dtype=np.int64)
     cursor = cuda.device_array(int(cell_offsets[-1]), dtype=np.int64)
     d_off, d_cells = cuda.to_device(offsets), cuda.to_device(cell_offsets)
+    w = work(order, cursor, spare, cuda.device_array((0, 1, 1), dtype=np.int64))
     start = time.perf_counter()
     while True:
-        kernel[len(scenes), SCAN_THREADS](check_every, d_off, d_cells, *[dev[k] for k in B.STATE], order, cursor,
-                                          *[spare[k] for k in PERMUTED])
-        if (dev["ctl"].copy_to_host()[:, B.DONE] != 0.0).all():
+        kernel[len(scenes), SCAN_THREADS](check_every, d_off, d_cells, bare(s), w)
+        if (dev["ctl"].copy_to_host()[:, S.DONE] != 0.0).all():
             break
     cuda.synchronize()
     wall = time.perf_counter() - start
@@ -73,11 +72,11 @@ def run_batch(scenes, check_every=64):
         lo, hi = offsets[b], offsets[b + 1]
         state = engine._sorted({k: host[k][..., lo:hi] for k in engine.OUTPUT})
         ctl, fail = host["ctl"][b], host["fail"][b]
-        if fail[0] != B.NO_FAIL:  # the batch keeps no last good state: this is the state at the stop
+        if fail[0] != S.NO_FAIL:  # the batch keeps no last good state: this is the state at the stop
             out.append(engine.SimulationError(f"{engine.describe_failure(fail, ctl)} (batched)", state,
-                                              float(ctl[B.T]), int(fail[1])))
+                                              float(ctl[S.T]), int(fail[1])))
             continue
-        out.append({"state": state, "t": float(ctl[B.T]), "steps": int(ctl[B.STEPS]),
+        out.append({"state": state, "t": float(ctl[S.T]), "steps": int(ctl[S.STEPS]),
                     "wall_s": wall / len(scenes), "batch_wall_s": wall, "batch_size": len(scenes),
                     "compile_s": compile_s, "backend": "cuda", "device": name, "loop": "batch",
                     "frames": []})

@@ -14,39 +14,31 @@ same order. `jit_cache` keeps a scene's compiled loops on disk for later process
 The bodies take the particle index as uint64: a prange loop's index is unsigned inside
 its parallel loop but signed when the caller is first typed, so without the cast every
 body would compile twice per scene specification."""
-import inspect
+from collections import namedtuple
 
 import numba
 import numpy as np
 
 from sph import jit_cache
-from sph.bodies import DONE, DT_MIN, FROZEN, STEPS
+from sph.state import DONE, DT_MIN, FROZEN, PERMUTED, STEPS, make_move, record
+from sph.step import ended, make_step_plan
 from sph.threads import ThreadChoice
 
-
-@numba.njit
-def _permute(a, order, tmp):
-    for k in range(order.size):
-        tmp[k] = a[order[k]]
-    for k in range(order.size):
-        a[k] = tmp[k]
+# what the CPU's phases work in beside the state: the sort's spare copy of the carried
+# fields, and each particle's failure code of the correction
+Work = namedtuple("Work", ("spare", "codes"))
 
 
-@numba.njit
-def _permute2(a, order, tmp):
-    for d in range(a.shape[0]):
-        for k in range(order.size):
-            tmp[k] = a[d, order[k]]
-        for k in range(order.size):
-            a[d, k] = tmp[k]
+_move = make_move(numba.njit(inline="always"))
 
 
 @numba.njit
-def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                  keys, cell_start, cell_count, alpha, dalpha_old):
-    """The cell lists from the keys, and the carried arrays in key order. Independent of
-    the scene's terms, so compiled once per process (per precision), not per scene."""
-    n = pid.size
+def _sort_by_keys(s, spare):
+    """The cell lists from the keys, and the carried fields in key order. Independent of
+    the scene's terms, so compiled once per process (per precision and dimension), not
+    per scene."""
+    keys, cell_start, cell_count = s.keys, s.cell_start, s.cell_count
+    n = keys.size
     for cell in range(cell_count.size):
         cell_count[cell] = 0
     for i in range(n):
@@ -65,128 +57,100 @@ def _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, 
     for i in range(n):
         order[slot[keys[i]]] = i
         slot[keys[i]] += 1
-    tmp = np.empty(n, dtype=np.float64)  # holds a float32 exactly too
-    # numba iterates over a tuple of one array type only, and the accumulated fields
-    # (engine.ACCUMULATED) are float64 in every precision: they go apart
-    for a in (pos, vel):
-        _permute2(a, order, tmp)
-    _permute2(acc_old, order, tmp)
-    for a in (rho, e, alpha):
-        _permute(a, order, tmp)
-    for a in (m, h, p, c, de_old, drho_old, dalpha_old):
-        _permute(a, order, tmp)
-    _permute(pid, order, np.empty(n, dtype=pid.dtype))
-    _permute(kind, order, np.empty(n, dtype=kind.dtype))
+    for k in range(n):
+        _move(k, order[k], s, spare)
+    for k in range(n):
+        _move(k, k, spare, s)
+
+
+def phases(bodies):
+    """The step's phases as the CPU runs them: each particle's body in a prange loop."""
+    cell_of, density, forces, advance, correct, finish = (
+        bodies[k] for k in ("cell_of", "density", "forces", "advance", "correct", "finish"))
+    jit = numba.njit(inline="always")  # into the time loop, compiled parallel: one compile of its prange loops
+
+    @jit
+    def advance_all(step, s, w):
+        for i in numba.prange(s.pid.size):
+            advance(np.uint64(i), s)
+
+    @jit
+    def sort(step, s, w):
+        """Stable sort by cell (ties keep the current order), as the CUDA counting sort."""
+        if s.ctl[DONE] != 0.0:
+            return
+        keys = s.keys  # a prange loop loses stores made through a record's field (numba 0.68)
+        for i in numba.prange(keys.size):
+            keys[i] = cell_of(np.uint64(i), s)
+        _sort_by_keys(s, w.spare)
+
+    @jit
+    def density_all(step, s, w):
+        for i in numba.prange(s.pid.size):
+            density(np.uint64(i), s)
+
+    @jit
+    def forces_all(step, s, w):
+        n = s.pid.size
+        for i in numba.prange(n):
+            forces(np.uint64(i), s)
+        dt_min = np.inf
+        for i in range(n):
+            if s.kind[i] != FROZEN:
+                dt_min = min(dt_min, s.dt_i[i])
+        s.ctl[DT_MIN] = dt_min
+
+    @jit
+    def correct_all(step, s, w):
+        n = s.pid.size
+        codes = w.codes
+        for i in numba.prange(n):
+            codes[i] = correct(np.uint64(i), s)
+        for i in range(n):
+            if codes[i] != 0:
+                s.fail[0] = min(s.fail[0], codes[i])
+
+    @jit
+    def close(step, s, w):
+        finish(s.ctl, s.fail)
+
+    return {"advance": advance_all, "sort": sort, "density": density_all, "forces": forces_all,
+            "correct": correct_all, "finish": close, "done": jit(ended)}
 
 
 def build(bodies):
-    """Compile (evaluate, run_steps) for one set of bodies."""
-    cell_of = bodies["cell_of"]
-    density = bodies["density"]
-    forces = bodies["forces"]
-    advance = bodies["advance"]
-    correct = bodies["correct"]
-    finish = bodies["finish"]
-    continuity = bodies["continuity"]
-    jit = numba.njit(parallel=True)
-
-    @jit
-    def sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                     keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old):
-        """Stable sort by cell (ties keep the current order), as the CUDA counting sort."""
-        for i in numba.prange(pid.size):
-            keys[i] = cell_of(np.uint64(i), pos, grid_f, grid_i)
-        _sort_by_keys(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                      keys, cell_start, cell_count, alpha, dalpha_old)
-
-    @jit
-    def evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                 kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
-                 omega, par):
-        """Sort, density + EOS, forces and the time-step reduction."""
-        if ctl[DONE] != 0.0:
-            return
-        n = pid.size
-        sort_by_cell(pid, pos, vel, acc_old, m, h, rho, e, p, c, de_old, drho_old, kind,
-                     keys, cell_start, cell_count, grid_f, grid_i, alpha, dalpha_old)
-        if not continuity:
-            for i in numba.prange(n):
-                density(np.uint64(i), pos, m, h, rho, e, p, c, kind, cell_start, cell_count, grid_f, grid_i, ctl, omega, par)
-        for i in numba.prange(n):
-            forces(np.uint64(i), pos, vel, m, h, rho, e, p, c, kind, acc, de, drho, dt_i,
-                   cell_start, cell_count, grid_f, grid_i, ctl, alpha, dalpha, omega, par)
-        dt_min = np.inf
-        for i in range(n):
-            if kind[i] != FROZEN:
-                dt_min = min(dt_min, dt_i[i])
-        ctl[DT_MIN] = dt_min
-
-    @jit
-    def run_steps(steps, pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                  kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, fail, alpha, dalpha,
-                  dalpha_old, omega, par):
-        n = pid.size
-        codes = np.zeros(n, dtype=np.int64)
-        for _ in range(steps):
-            if ctl[DONE] != 0.0:
-                break
-            for i in numba.prange(n):
-                advance(np.uint64(i), pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho, drho_old, kind, grid_f, ctl,
-                        alpha, dalpha, dalpha_old, par)
-            evaluate(pid, pos, vel, acc, acc_old, m, h, rho, e, p, c, de, de_old, drho, drho_old,
-                     kind, keys, cell_start, cell_count, dt_i, grid_f, grid_i, ctl, alpha, dalpha, dalpha_old,
-                     omega, par)
-            for i in numba.prange(n):
-                codes[i] = correct(np.uint64(i), pid, pos, vel, acc, acc_old, rho, e, p, c, de, de_old, drho,
-                                   drho_old, kind, ctl, alpha, dalpha, dalpha_old, par)
-            for i in range(n):
-                if codes[i] != 0:
-                    fail[0] = min(fail[0], codes[i])
-            finish(ctl, fail)
-
-    for compiled in (evaluate, run_steps, finish):  # finish: CpuBackend.init calls it from Python
+    """Compile (rates, time_loop) for one set of bodies (sph.step)."""
+    rates, time_loop = make_step_plan(numba.njit(parallel=True, error_model="numpy"), phases(bodies), bodies["continuity"])
+    for compiled in (rates, time_loop):
         jit_cache.install(compiled, bodies["spec"])
-    return evaluate, run_steps
-
-
-def _check_order(compiled, names):
-    """The compiled loops take the state positionally: a state array added or reordered in
-    the engine without them would bind the wrong arrays, silently where the types agree."""
-    params = list(inspect.signature(compiled.py_func).parameters)
-    if params != names:
-        raise RuntimeError(f"cpu backend: {compiled.py_func.__name__} takes {params}, the state is {names}")
+    return rates, time_loop
 
 
 class CpuBackend:
     name = "cpu"
     loop = "cpu"
 
-    def __init__(self, bodies, n, state_names, threads="adaptive"):
-        self.names = state_names
+    def __init__(self, bodies, n, threads="adaptive"):
         self.policy = threads
         self.threads = ThreadChoice(threads)
         self.device = f"cpu ({numba.config.NUMBA_NUM_THREADS} threads)"
         if "cpu" not in bodies:  # compiled once per scene specification, reused by later runs
             bodies["cpu"] = build(bodies)
-        self._evaluate, self._run = bodies["cpu"]
-        self._finish = bodies["finish"]
-        _check_order(self._evaluate, [k for k in state_names if k != "fail"])
-        _check_order(self._run, ["steps", *state_names])
+        self._rates, self._loop = bodies["cpu"]
 
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}
+        self.record = record(self.s)
+        spare = record({**self.s, **{k: np.empty_like(self.s[k]) for k in PERMUTED}})
+        self.work = Work(spare, np.zeros(self.s["pid"].size, dtype=np.int64))
         self.threads = ThreadChoice(self.policy)  # a run's own speeds: not the compiling warm-up's
 
-    def _args(self):
-        return [self.s[k] for k in self.names]
-
     def init(self):
-        # from Python: it runs once a run, and compiled it cost ~1 s per scene specification
-        self._evaluate(*[self.s[k] for k in self.names if k != "fail"])
-        self._finish(self.s["ctl"], self.s["fail"])
+        self._rates(0, self.record, self.work)
+        self._loop(0, self.record, self.work)  # no step: the loop's closing finish alone
 
     def run_steps(self, steps):
-        self.threads.run(lambda k: self._run(k, *self._args()), steps, lambda: self.s["ctl"][STEPS])
+        self.threads.run(lambda k: self._loop(k, self.record, self.work), steps, lambda: self.s["ctl"][STEPS])
 
     def control(self):
         return self.s["ctl"].copy(), self.s["fail"].copy()

@@ -9,14 +9,17 @@ import time
 
 import numpy as np
 
-from sph import bodies as B
+from sph import state as S
+from sph.bodies import make_bodies
+from sph.boundaries import BOUNDARY_MODES
+from sph.pairs import PAR
 from sph.kernels import KERNELS, SUPPORT
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
          "pressure-energy")
 DENSITY_TERMS = ("summation-density", "continuity-density")
-BOUNDARIES = tuple(B.BOUNDARY_MODES)
+BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
 # float32 stores in 4 bytes the fields a step recomputes or only reads (m, h, p, c, the
 # rates); the arithmetic, time, the time step, the grid and the fields a step adds to stay
@@ -25,7 +28,7 @@ BACKENDS = ("auto", "cpu", "cuda")
 # last place, as a step's is at such resolution, would be lost
 PRECISIONS = ("float64", "float32")
 ACCUMULATED = ("pos", "vel", "rho", "e", "alpha")
-STATE = B.STATE
+STATE = S.STATE
 
 
 class SceneError(ValueError):
@@ -184,10 +187,10 @@ def initial_state(scene):
     frozen = np.zeros(n, bool) if scene.frozen is None else np.asarray(scene.frozen, bool)
     rho = scene.rho.astype(np.float64)
     p = (scene.gamma - 1.0) * rho * scene.e
-    ctl = np.zeros(B.CTL_SIZE)
-    ctl[B.T_END] = scene.t_end
-    ctl[B.DT_FLOOR] = 1e-9 * scene.t_end
-    ctl[B.DT_MIN] = np.inf
+    ctl = np.zeros(S.CTL_SIZE)
+    ctl[S.T_END] = scene.t_end
+    ctl[S.DT_FLOOR] = 1e-9 * scene.t_end
+    ctl[S.DT_MIN] = np.inf
 
     def z(shape, dtype=real):
         return np.zeros(shape, dtype)
@@ -199,11 +202,11 @@ def initial_state(scene):
     state.update({
         "pid": np.arange(n, dtype=np.int64), "acc": z((dim, n)), "acc_old": z((dim, n)),
         "de": z(n), "de_old": z(n), "drho": z(n), "drho_old": z(n),
-        "kind": np.where(frozen, B.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
+        "kind": np.where(frozen, S.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
-        "fail": np.array([B.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
-        "par": np.array([float(getattr(scene, name)) for name in B.PAR])})
+        "fail": np.array([S.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
+        "par": np.array([float(getattr(scene, name)) for name in PAR])})
     return {k: state[k] for k in STATE}
 
 
@@ -218,14 +221,14 @@ _BODIES = {}
 def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them (the
     physics parameters are read at run time from `par`, open ends from `grid_f`)."""
-    mode = B.BOUNDARY_MODES[scene.boundary]
+    mode = BOUNDARY_MODES[scene.boundary]
     return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), mode, scene.precision, reach_of(scene))
 
 
 def compiled_bodies(scene):
     key = compile_key(scene)
     if key not in _BODIES:
-        _BODIES[key] = B.make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
+        _BODIES[key] = make_bodies(scene.dim, scene.kernel, frozenset(scene.terms), scene.boundary,
                                      reach_of(scene))
     return _BODIES[key]
 
@@ -256,7 +259,7 @@ def make_backend(name, scene, threads="adaptive"):
         from sph.cuda import CudaBackend
         return CudaBackend(compiled_bodies(scene), scene.n)
     from sph.cpu import CpuBackend
-    return CpuBackend(compiled_bodies(scene), scene.n, STATE, threads)
+    return CpuBackend(compiled_bodies(scene), scene.n, threads)
 
 
 OUTPUT = ("pid", "pos", "vel", "rho", "e", "p", "m", "h", "kind")
@@ -286,7 +289,7 @@ def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive"):
 
     start = time.perf_counter()
     warm = dict(host, ctl=host["ctl"].copy())
-    warm["ctl"][B.T_END] = 1e-6 * scene.t_end  # a throw-away step that compiles every kernel
+    warm["ctl"][S.T_END] = 1e-6 * scene.t_end  # a throw-away step that compiles every kernel
     be.load(warm)
     be.init()
     be.run_steps(1)
@@ -301,23 +304,23 @@ def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive"):
     good = be.checkpoint()
     for target in targets:
         ctl, _ = be.control()
-        ctl[B.T_END], ctl[B.DONE] = target, 0.0
-        ctl[B.DT] = min(ctl[B.DT_MIN], target - ctl[B.T])
+        ctl[S.T_END], ctl[S.DONE] = target, 0.0
+        ctl[S.DT] = min(ctl[S.DT_MIN], target - ctl[S.T])
         be.set_control(ctl)
         while True:
             be.run_steps(check_every)
             ctl, fail = be.control()
-            if fail[0] != B.NO_FAIL:
+            if fail[0] != S.NO_FAIL:
                 raise _failure(fail, ctl, be.fetch(OUTPUT + ("ctl",), good))
-            if ctl[B.DONE] != 0.0:
+            if ctl[S.DONE] != 0.0:
                 break
             good = be.checkpoint()
         if target < scene.t_end:
-            frames.append(dict(_sorted(be.fetch(OUTPUT)), t=float(ctl[B.T])))
+            frames.append(dict(_sorted(be.fetch(OUTPUT)), t=float(ctl[S.T])))
     be.synchronize()
     wall = time.perf_counter() - start
-    return {"state": _sorted(be.fetch(OUTPUT)), "t": float(ctl[B.T]),
-            "steps": int(ctl[B.STEPS]), "wall_s": wall, "compile_s": compile_s,
+    return {"state": _sorted(be.fetch(OUTPUT)), "t": float(ctl[S.T]),
+            "steps": int(ctl[S.STEPS]), "wall_s": wall, "compile_s": compile_s,
             "backend": be.name, "device": be.device, "loop": be.loop, "frames": frames,
             "thread_steps": dict(be.threads.used) if be.name == "cpu" else {}}
 
@@ -325,15 +328,15 @@ def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive"):
 def describe_failure(fail, ctl):
     """What went bad, where and when, from the fail and control slots."""
     code = int(fail[0])
-    if code == B.DT_FAIL:
-        what = f"time step collapsed below {ctl[B.DT_FLOOR]:.3g}"
+    if code == S.DT_FAIL:
+        what = f"time step collapsed below {ctl[S.DT_FLOOR]:.3g}"
     else:
-        what = f"non-finite or non-positive {B.FIELDS[code % 8 - 1]} of particle {code // 8}"
-    return f"{what} at step {int(fail[1])}, t = {ctl[B.T]:.6g}"
+        what = f"non-finite or non-positive {S.FAIL_FIELDS[code % 8 - 1]} of particle {code // 8}"
+    return f"{what} at step {int(fail[1])}, t = {ctl[S.T]:.6g}"
 
 
 def _failure(fail, ctl, good):
-    t_good = float(good.pop("ctl")[B.T])
+    t_good = float(good.pop("ctl")[S.T])
     msg = f"{describe_failure(fail, ctl)}; last good state: t = {t_good:.6g}"
     return SimulationError(msg, _sorted(good), t_good, int(fail[1]))
 

@@ -3,32 +3,31 @@ compiles (the simulator runs kernels as Python and lets through what the compile
 would refuse), and what the probes count instructions in."""
 import types
 
+PHASE_KERNELS = ("k_keys", "k_density", "k_forces", "k_advance", "k_correct", "k_finish")
+LOOP_KERNELS = ("k_block_loop", "k_grid_loop", "k_batch_loop")
+
 
 def kernels_ptx(scene, kernels):
-    """{kernel: PTX for sm_90} of a built scene's kernels, by name (sph.cuda.KERNEL_ARGS,
-    k_block_loop, k_grid_loop, k_batch_loop), typed from its initial state; the time
-    loops with the launch bounds the engine gives them, the batch loop over two cases."""
+    """{kernel: PTX for sm_90} of a built scene's kernels, by name (PHASE_KERNELS,
+    LOOP_KERNELS), typed from its initial state; the time loops with the launch bounds
+    the engine gives them, the batch loop over two cases."""
     import numba.cuda.dispatcher as dispatcher
     import numpy as np
     from numba import cuda, typeof
-    from sph import batch
-    from sph import cuda as sph_cuda
-    from sph import engine
+    from sph import cuda_loops, engine, state
     host = engine.initial_state(scene)
-    built = sph_cuda._build(engine.compiled_bodies(scene))
-    # the loops take steps, the state, order and cursor, the spares
-    loop_types = ((typeof(1),) + tuple(typeof(host[k]) for k in sph_cuda.STATE)
-                  + (typeof(host["keys"]), typeof(host["cell_start"]))
-                  + tuple(typeof(host[k]) for k in sph_cuda.PERMUTED))
-    stacked = {k: np.stack([host[k]] * 2) for k in batch.PER_CASE}
-    bounded = {"launch_bounds": (sph_cuda.SCAN_THREADS,)}
+    built = cuda_loops.build(engine.compiled_bodies(scene))
+    s = state.record(host)
+    stacked = state.record({k: np.stack([v] * 2) if k in state.PER_CASE else v for k, v in host.items()})
+    work = cuda_loops.Work(host["keys"], host["cell_start"], s, np.zeros((0, cuda_loops.GRID_MARKS, 1), np.int64),
+                           np.zeros((1, 3)))
+    bounded = {"launch_bounds": (cuda_loops.SCAN_THREADS,)}
     signatures = {
-        "k_block_loop": (loop_types, bounded),
-        "k_grid_loop": (loop_types + (typeof(np.zeros((0, sph_cuda.GRID_MARKS, 1), dtype=np.int64)),), bounded),
-        # the batch loop: offsets first and the per-case arrays stacked
-        "k_batch_loop": ((typeof(1), typeof(host["keys"]), typeof(host["keys"]))
-                         + tuple(typeof(stacked.get(k, host[k])) for k in sph_cuda.STATE)
-                         + loop_types[1 + len(sph_cuda.STATE):], bounded),
+        "k_block_loop": ((typeof(1), typeof(s), typeof(work)), bounded),
+        "k_grid_loop": ((typeof(1), typeof(s), typeof(work)), bounded),
+        # the batch loop: offsets first and the per-case fields stacked
+        "k_batch_loop": ((typeof(1), typeof(host["keys"]), typeof(host["keys"]), typeof(stacked),
+                          typeof(work._replace(spare=stacked))), bounded),
     }
     out = {}
     # compile_ptx asks the current device for its compute capability; there may be none
@@ -36,7 +35,7 @@ def kernels_ptx(scene, kernels):
     dispatcher.get_current_device = lambda: types.SimpleNamespace(compute_capability=(9, 0))
     try:
         for name in kernels:
-            args, bounds = signatures.get(name) or (tuple(typeof(host[k]) for k in sph_cuda.KERNEL_ARGS[name]), {})
+            args, bounds = signatures.get(name) or ((typeof(s),), {})
             out[name], _ = cuda.compile_ptx(built[name].py_func, args, cc=(9, 0), **bounds)
     finally:
         dispatcher.get_current_device = current

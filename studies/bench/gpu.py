@@ -12,7 +12,7 @@ import statistics
 
 import numpy as np
 
-from sph import bodies as B
+from sph import state as S
 from sph import engine
 from studies import scenes
 
@@ -20,7 +20,7 @@ from studies import scenes
 # vel, acc are one value each). Neighbour re-reads are taken to hit cache.
 BYTES_READ = {
     "advance": ("pos", "vel", "acc", "e", "de"), "keys": ("pos",), "count": ("keys",),
-    "scan": (), "scatter": ("keys", "order"), "gather": B.PERMUTED + ("order",),
+    "scan": (), "scatter": ("keys", "order"), "gather": S.PERMUTED + ("order",),
     "density": ("pos", "m", "h", "e", "kind"),
     "forces": ("pos", "vel", "m", "h", "rho", "e", "p", "c", "kind"),
     "reduce_dt": ("dt_i", "kind"),
@@ -28,7 +28,7 @@ BYTES_READ = {
     "finish": ()}
 BYTES_WRITTEN = {
     "advance": ("pos", "vel", "acc_old", "e", "de_old"), "keys": ("keys",), "count": (),
-    "scan": (), "scatter": ("order",), "gather": B.PERMUTED, "density": ("rho", "p", "c"),
+    "scan": (), "scatter": ("order",), "gather": S.PERMUTED, "density": ("rho", "p", "c"),
     "forces": ("acc", "de", "dt_i"), "reduce_dt": (), "correct": ("vel", "e"), "finish": ()}
 INTEGER_SIZE = {"kind": 4, "pid": 8, "keys": 8, "order": 8}
 # up to about 1e5 particles (block 0 alone sorts in the grid loop: ~100 a thread there)
@@ -69,7 +69,7 @@ def step_split(n, steps=20, repeats=7, warmup=5, precision="float64"):
     from sph import cuda as sph_cuda
     scene = scene_at(n, precision)
     host = engine.initial_state(scene)
-    host["ctl"][B.T_END] = 1e30  # time a fixed number of steps; the dt floor stays the scene's
+    host["ctl"][S.T_END] = 1e30  # time a fixed number of steps; the dt floor stays the scene's
     be = sph_cuda.CudaBackend(engine.compiled_bodies(scene), scene.n)
     be.load(host)
     be.init()
@@ -87,7 +87,7 @@ def step_split(n, steps=20, repeats=7, warmup=5, precision="float64"):
     whole = [be.time_steps(steps) / steps for _ in range(repeats)]
     split = be.profile(steps)
     ctl, fail = be.control()
-    if fail[0] != B.NO_FAIL or ctl[B.DONE] != 0.0:
+    if fail[0] != S.NO_FAIL or ctl[S.DONE] != 0.0:
         raise RuntimeError(f"n = {n}: the timed run stopped (fail code {fail[0]}); its times are void")
     return {"particles": scene.n, "ms_per_step": statistics.median(whole),
             "ms_per_step_min": min(whole), "ms_per_step_max": max(whole),

@@ -6,8 +6,7 @@ simulator off)."""
 import json
 import sys
 
-from sph import cuda as sph_cuda
-from sph.ptx import kernels_ptx
+from sph.ptx import LOOP_KERNELS, PHASE_KERNELS, kernels_ptx
 from studies import scenes
 
 # every optional term in one variant, float32 storage in another: a variant is a
@@ -28,7 +27,7 @@ def compile_variant(density, boundary, extra, precision, batch_loop):
     prob, method = scenes.method_for(problem, {"n": 100, "boundary": boundary, "precision": precision})
     method["terms"] = method["terms"] + extra
     scene = scenes.build(prob, scenes.with_density(method, density))
-    names = list(sph_cuda.KERNEL_ARGS) + ["k_block_loop", "k_grid_loop"] + (["k_batch_loop"] if batch_loop else [])
+    names = list(PHASE_KERNELS + LOOP_KERNELS[:2]) + (["k_batch_loop"] if batch_loop else [])
     return kernels_ptx(scene, names)
 
 

@@ -74,7 +74,7 @@ def compare(name):
     # the CPU last: by then the suite has often compiled the scene's CPU loops (sph/jit_cache.py)
     for key in PATHS[name] + ("cpu",):
         if key == "cpu":
-            be = CpuBackend(bodies, scene.n, engine.STATE)
+            be = CpuBackend(bodies, scene.n)
         else:
             be = CudaBackend(bodies, scene.n, stamped=key == "cuda-grid-stamped")
             be.loop = {"cuda-block": "block", "cuda-grid": "grid", "cuda-grid-stamped": "grid",

@@ -79,7 +79,7 @@ def test_cell_lists_match_all_pairs(boundary, seed, conductivity):
                          t_end=1.0, domain=domain, boundary=boundary, alpha_u=0.7,
                          terms=("summation-density", "momentum", "energy", "monaghan-viscosity")
                          + (("artificial-conductivity",) if conductivity else ()))
-    be = CpuBackend(engine.compiled_bodies(scene), n, engine.STATE)
+    be = CpuBackend(engine.compiled_bodies(scene), n)
     be.load(engine.initial_state(scene))
     be.init()
     got = engine._sorted(be.fetch(("pid", "rho", "acc", "de")))

@@ -13,20 +13,22 @@ import ptx_compile
 import pytest
 from numba import config, cuda, typeof
 
-from sph import cuda as sph_cuda
-from sph import engine
+from sph import cuda_reduce, cuda_sort, engine, state
+from sph.ptx import LOOP_KERNELS, PHASE_KERNELS
 from studies import scenes
 
 pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
 
-ARGS = sph_cuda.KERNEL_ARGS
+# the kernels every scene shares, with the state fields their arguments are typed from
+# ("state": the whole record)
 SHARED = {
-    "_count": ("keys", "cell_count", "ctl"), "_zero": ("cell_count", "ctl"),
-    "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl"),
-    "_order_cells": ("keys", "cell_start", "cell_count", "ctl"), "_reduce_dt": ("dt_i", "kind", "ctl"),
-    "_gather": ("keys", "ctl") + sph_cuda.PERMUTED * 2,
-    "_tile_sums": ("cell_count", "cell_start", "ctl"),
-    "_tile_scan": ("cell_count", "cell_start", "cell_start", "cell_start", "ctl"),
+    cuda_sort: {
+        "_count": ("keys", "cell_count", "ctl"), "_zero": ("cell_count", "ctl"),
+        "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl"),
+        "_order_cells": ("keys", "cell_start", "cell_count", "ctl"), "_gather": ("keys", "ctl", "state", "state"),
+        "_tile_sums": ("cell_count", "cell_start", "ctl"),
+        "_tile_scan": ("cell_count", "cell_start", "cell_start", "cell_start", "ctl")},
+    cuda_reduce: {"_reduce_dt": ("dt_i", "kind", "ctl")},
 }
 
 
@@ -36,7 +38,8 @@ def hopper(monkeypatch):
 
 
 def _ptx(kernel, names, host):
-    ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(typeof(host[k]) for k in names), cc=(9, 0))
+    args = {**host, "state": state.record(host)}
+    ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(typeof(args[k]) for k in names), cc=(9, 0))
     assert ".target sm_90" in ptx and ".entry" in ptx
     return ptx
 
@@ -54,7 +57,7 @@ def compiled():
 def test_scene_kernels_compile_for_sm90(compiled, variant):
     ptx = compiled[variant]
     batch_loop = VARIANTS[variant][-1]
-    names = list(ARGS) + ["k_block_loop", "k_grid_loop"] + (["k_batch_loop"] if batch_loop else [])
+    names = list(PHASE_KERNELS + LOOP_KERNELS[:2]) + (["k_batch_loop"] if batch_loop else [])
     assert sorted(ptx) == sorted(names)
     for name in names:
         assert ".target sm_90" in ptx[name] and ".entry" in ptx[name], name
@@ -75,5 +78,6 @@ def test_scene_kernels_compile_for_sm90(compiled, variant):
 def test_shared_kernels_compile_for_sm90(precision):
     prob, method = scenes.method_for("sod", {"n": 100, "precision": precision})
     host = engine.initial_state(scenes.build(prob, method))
-    for name, names in SHARED.items():
-        _ptx(getattr(sph_cuda, name), names, host)
+    for module, kernels in SHARED.items():
+        for name, names in kernels.items():
+            _ptx(getattr(module, name), names, host)

@@ -14,7 +14,7 @@ from numba.core.caching import FunctionCache
 
 import sph
 from sph import cpu, engine, jit_cache
-from sph.bodies import DONE, STEPS
+from sph.state import DONE, STEPS
 
 
 def _scene(terms=("summation-density", "momentum", "energy", "monaghan-viscosity")):
@@ -27,7 +27,7 @@ def _scene(terms=("summation-density", "momentum", "energy", "monaghan-viscosity
 
 
 def _run(bodies, scene, compiled):
-    be = cpu.CpuBackend(dict(bodies, cpu=compiled), scene.n, engine.STATE)
+    be = cpu.CpuBackend(dict(bodies, cpu=compiled), scene.n)
     be.load(engine.initial_state(scene))
     be.init()
     be.run_steps(500)
@@ -42,12 +42,12 @@ def test_a_second_build_loads_the_loops_and_runs_bit_for_bit(tmp_path, monkeypat
     first = cpu.build(bodies)
     folder = Path(first[1]._cache._cache_path)
     folder.mkdir(parents=True, exist_ok=True)
-    stale = folder / "cpu.build.locals.run_steps-120.py311-0123456789ab-0123456789abcdef.1.nbc"
+    stale = folder / "step.make_step_plan.locals.time_loop-40.py311-0123456789ab-0123456789abcdef.1.nbc"
     stale.write_bytes(b"an older engine's loop")
     compiled = _run(bodies, scene, first)
     assert not stale.exists()  # the first save in a folder removes other tags' files
     assert sum(first[1].stats.cache_misses.values()) == 1 and not first[1].stats.cache_hits
-    assert len(list(tmp_path.rglob("*run_steps*.nbc"))) == 1
+    assert len(list(tmp_path.rglob("*time_loop*.nbc"))) == 1
     second = cpu.build(bodies)
     loaded = _run(bodies, scene, second)
     assert sum(second[1].stats.cache_hits.values()) == 1 and not second[1].stats.cache_misses
@@ -59,10 +59,10 @@ def test_a_second_build_loads_the_loops_and_runs_bit_for_bit(tmp_path, monkeypat
 
 def test_the_key_moves_with_the_scene_the_function_and_the_sources(tmp_path):
     spec = engine.compiled_bodies(_scene())["spec"]
-    key = jit_cache.key_of(spec, "run_steps")
-    assert key == jit_cache.key_of(spec, "run_steps")
-    assert key != jit_cache.key_of(spec, "evaluate")
-    assert key != jit_cache.key_of(engine.compiled_bodies(_scene(("summation-density", "momentum", "energy")))["spec"], "run_steps")
+    key = jit_cache.key_of(spec, "time_loop")
+    assert key == jit_cache.key_of(spec, "time_loop")
+    assert key != jit_cache.key_of(spec, "rates")
+    assert key != jit_cache.key_of(engine.compiled_bodies(_scene(("summation-density", "momentum", "energy")))["spec"], "time_loop")
     # free and open ends compile alike, so they share a key whichever a process met first
     free, open_ends = (engine.B.make_bodies(1, "cubic", frozenset(_scene().terms), b, 4)["spec"] for b in ("free", "open"))
     assert free == open_ends

@@ -22,7 +22,7 @@ def _scene(terms, v=(0.0, 0.0, 0.0), rho=(1.0, 1.0, 1.0), e=(1.0, 1.0, 1.0), **k
 
 def _rates(terms, alpha0=None, **kw):
     scene = _scene(terms, **kw)
-    be = CpuBackend(engine.compiled_bodies(scene), scene.n, engine.STATE)
+    be = CpuBackend(engine.compiled_bodies(scene), scene.n)
     host = engine.initial_state(scene)
     if alpha0 is not None:
         host["alpha"][:] = alpha0
@@ -126,7 +126,7 @@ def test_adaptive_h_solves_density_and_grad_h_forces():
                          h=np.full(n, eta * dx), gamma=1.4, t_end=1.0, domain=(-0.1, 1.1), eta=eta,
                          terms=("summation-density", "momentum", "energy", "adaptive-h"))
     scene.validate()
-    be = CpuBackend(engine.compiled_bodies(scene), n, engine.STATE)
+    be = CpuBackend(engine.compiled_bodies(scene), n)
     be.load(engine.initial_state(scene))
     be.init()
     got = engine._sorted(be.fetch(("pid", "pos", "rho", "h", "omega", "acc", "de")))
@@ -169,7 +169,7 @@ def test_adaptive_pressure_energy_against_all_pairs():
                          h=np.full(n, eta * dx), gamma=1.4, t_end=1.0, domain=(-0.1, 1.1), eta=eta,
                          terms=("summation-density", "momentum", "energy", "adaptive-h", "pressure-energy"))
     scene.validate()
-    be = CpuBackend(engine.compiled_bodies(scene), n, engine.STATE)
+    be = CpuBackend(engine.compiled_bodies(scene), n)
     be.load(engine.initial_state(scene))
     be.init()
     got = engine._sorted(be.fetch(("pid", "pos", "vel", "e", "rho", "p", "h", "omega", "acc", "de")))
@@ -202,7 +202,7 @@ def test_free_and_open_ends_share_one_compile_and_only_open_turns_a_leaver_into_
     terms, kinds = BASE + ("summation-density",), {}
     for boundary in ("free", "open"):
         scene = _scene(terms, v=(0.0, 0.0, 20.0), boundary=boundary)
-        be = CpuBackend(engine.compiled_bodies(scene), scene.n, engine.STATE)
+        be = CpuBackend(engine.compiled_bodies(scene), scene.n)
         be.load(engine.initial_state(scene))
         be.init()
         be.run_steps(20)

@@ -1,5 +1,6 @@
-"""Pair and particle formulas of SPH gas dynamics (Monaghan 1992), written once as
-plain numba functions and compiled for both backends."""
+"""The terms of SPH gas dynamics as pair and particle formulas (Monaghan 1992): the
+equation of state, artificial viscosity and conductivity, the signal speed; plain numba
+functions, compiled for both backends."""
 import math
 
 import numba

@@ -1,0 +1,193 @@
+"""The stable sort by cell on the card: counts per cell, their prefix sum, the scatter
+of particle slots, each cell's slots in their previous order, and the carried fields
+permuted (sph.state). Launched per phase over many blocks, or run by one block
+(`make_block_sort`) inside the one-block, grid and batched time loops.
+
+Deterministic: the scatter's atomics place a cell's slots in any order, and
+`_order_cell` puts them back in their previous order, so the permutation is the stable
+sort by cell on any schedule, the CPU's (sph.cpu) bit for bit."""
+import numpy as np
+from numba import config, cuda
+
+from sph.state import DONE, make_move
+
+THREADS = 128
+SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
+# from this many cells on, the launch-per-phase step scans the counts in tiles of
+# SCAN_TILE cells over many blocks: in one block, each of the 1024 threads sums ncell /
+# 1024 cells in series, 2.35 ms of a 23.7 ms step at 1e7 particles (8e5 cells, H100)
+TILED_SCAN_MIN = 1 << 16
+SCAN_TILE = 8 if config.ENABLE_CUDASIM else THREADS
+
+move = make_move(cuda.jit(device=True))
+
+
+@cuda.jit
+def _count(keys, cell_count, ctl):
+    i = cuda.grid(1)
+    if i < keys.size and ctl[DONE] == 0.0:
+        cuda.atomic.add(cell_count, keys[i], 1)
+
+
+@cuda.jit
+def _zero(cell_count, ctl):
+    i = cuda.grid(1)
+    if i < cell_count.size and ctl[DONE] == 0.0:
+        cell_count[i] = 0
+
+
+@cuda.jit(device=True)
+def _inclusive_scan(buf, t, size):
+    """Inclusive prefix sum of buf[:size] in shared memory (Hillis-Steele), thread t of
+    the block holding buf[t]; every thread of the block must call it."""
+    offset = 1
+    while offset < size:
+        v = buf[t - offset] if t >= offset else 0
+        cuda.syncthreads()
+        buf[t] += v
+        cuda.syncthreads()
+        offset *= 2
+
+
+@cuda.jit(device=True)
+def _block_scan(cell_count, cell_start, cursor):
+    """Exclusive prefix sum of the counts by one block of SCAN_THREADS threads, each
+    scanning a chunk."""
+    partial = cuda.shared.array(SCAN_THREADS, dtype=np.int64)
+    t = cuda.threadIdx.x
+    n = cell_count.size
+    chunk = (n + SCAN_THREADS - 1) // SCAN_THREADS
+    lo = min(t * chunk, n)
+    hi = min(lo + chunk, n)
+    s = 0
+    for k in range(lo, hi):
+        s += cell_count[k]
+    partial[t] = s
+    cuda.syncthreads()
+    _inclusive_scan(partial, t, SCAN_THREADS)
+    run = partial[t] - s
+    for k in range(lo, hi):
+        cell_start[k] = run
+        cursor[k] = run
+        run += cell_count[k]
+
+
+@cuda.jit
+def _scan(cell_count, cell_start, cursor, ctl):
+    if ctl[DONE] == 0.0:
+        _block_scan(cell_count, cell_start, cursor)
+
+
+@cuda.jit
+def _tile_sums(cell_count, sums, ctl):
+    """sums[b] = the counts of tile b (cells b * SCAN_TILE onwards), by a tree in shared
+    memory: the tiled scan's first pass."""
+    if ctl[DONE] != 0.0:
+        return
+    tile = cuda.shared.array(SCAN_TILE, dtype=np.int64)
+    t = cuda.threadIdx.x
+    i = cuda.blockIdx.x * SCAN_TILE + t
+    tile[t] = cell_count[i] if i < cell_count.size else 0
+    cuda.syncthreads()
+    width = SCAN_TILE // 2
+    while width > 0:
+        if t < width:
+            tile[t] += tile[t + width]
+        cuda.syncthreads()
+        width //= 2
+    if t == 0:
+        sums[cuda.blockIdx.x] = tile[0]
+
+
+@cuda.jit
+def _tile_scan(cell_count, offsets, cell_start, cursor, ctl):
+    """The tiled scan's last pass: each tile's exclusive prefix sum in shared memory,
+    plus the tile's offset (the exclusive scan of the tile sums)."""
+    if ctl[DONE] != 0.0:
+        return
+    tile = cuda.shared.array(SCAN_TILE, dtype=np.int64)
+    t = cuda.threadIdx.x
+    i = cuda.blockIdx.x * SCAN_TILE + t
+    v = cell_count[i] if i < cell_count.size else 0
+    tile[t] = v
+    cuda.syncthreads()
+    _inclusive_scan(tile, t, SCAN_TILE)
+    if i < cell_count.size:
+        start = offsets[cuda.blockIdx.x] + tile[t] - v
+        cell_start[i] = start
+        cursor[i] = start
+
+
+@cuda.jit
+def _scatter(keys, cursor, order, ctl):
+    i = cuda.grid(1)
+    if i < keys.size and ctl[DONE] == 0.0:
+        order[cuda.atomic.add(cursor, keys[i], 1)] = i
+
+
+@cuda.jit(device=True)
+def _order_cell(order, cell_start, cell_count, cell):
+    """Sort one cell's slots by previous index: the atomic scatter placed them in any
+    order, this makes the permutation the stable sort by cell, on any schedule."""
+    start = cell_start[cell]
+    for a in range(start + 1, start + cell_count[cell]):
+        v = order[a]
+        b = a - 1
+        while b >= start and order[b] > v:
+            order[b + 1] = order[b]
+            b -= 1
+        order[b + 1] = v
+
+
+@cuda.jit
+def _order_cells(order, cell_start, cell_count, ctl):
+    cell = cuda.grid(1)
+    if cell < cell_count.size and ctl[DONE] == 0.0:
+        _order_cell(order, cell_start, cell_count, cell)
+
+
+@cuda.jit
+def _gather(order, ctl, s, spare):
+    """Permute every carried field into its spare in one launch."""
+    k = cuda.grid(1)
+    if k < order.size and ctl[DONE] == 0.0:
+        move(k, order[k], s, spare)
+
+
+def make_block_sort(cell_of):
+    """block_sort(t, nt, s, w): the sort of one step by one block of nt threads (t: this
+    thread), w holding the order, the cursor and the spare record; skipped (bit for bit
+    the same) when the keys already come out in order."""
+    @cuda.jit(device=True)
+    def block_sort(t, nt, s, w):
+        keys, cell_start, cell_count, order = s.keys, s.cell_start, s.cell_count, w.order
+        n, ncell = keys.size, cell_count.size
+        for i in range(t, n, nt):
+            keys[i] = cell_of(i, s)
+        for cell in range(t, ncell, nt):
+            cell_count[cell] = 0
+        cuda.syncthreads()
+        in_order = 1
+        for i in range(t, n, nt):
+            cuda.atomic.add(cell_count, keys[i], 1)
+            if i > 0 and keys[i - 1] > keys[i]:
+                in_order = 0
+        in_order = cuda.syncthreads_and(in_order)
+        _block_scan(cell_count, cell_start, w.cursor)
+        cuda.syncthreads()
+        if in_order:  # in 1D nearly every step: the stable sort is the identity
+            return
+        for i in range(t, n, nt):
+            order[cuda.atomic.add(w.cursor, keys[i], 1)] = i
+        cuda.syncthreads()
+        for cell in range(t, ncell, nt):
+            _order_cell(order, cell_start, cell_count, cell)
+        cuda.syncthreads()
+        for k in range(t, n, nt):
+            move(k, order[k], s, w.spare)
+        cuda.syncthreads()
+        for k in range(t, n, nt):
+            move(k, k, w.spare, s)
+        cuda.syncthreads()
+
+    return block_sort

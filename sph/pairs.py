@@ -1,0 +1,175 @@
+"""The pair loops: one particle's sums over its neighbours (wall images included) for the
+density pass and for the forces, with the terms a scene asked for.
+
+Both loops visit the candidates of sph.neighbours in a fixed order, every lanes-th one
+from number `lane` on: a team of threads shares one particle's candidates (lanes = 1:
+all of them, in order), and the team's partial sums combine in a fixed tree, so a result
+never depends on scheduling."""
+import math
+
+import numba
+
+from sph import terms as T
+from sph.kernels import SUPPORT, make_kernel
+
+# par slots: the scene's parameters of the same names, read at run time
+PAR = ("gamma", "alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta", "alpha_min", "switch_sigma",
+       "eta")
+GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA = range(len(PAR))
+
+
+def make_pairs(dim, kernel, terms, search, boundary):
+    """density_sums(i, hi, lane, lanes, s) and force_sums(i, lane, lanes, s)."""
+    w, dwdr = make_kernel(kernel, dim)
+    conductivity = "artificial-conductivity" in terms
+    diffusion = "density-diffusion" in terms
+    switch = "viscosity-switch" in terms
+    divergence = "continuity-density" in terms or switch
+    adaptive = "adaptive-h" in terms
+    pressure_energy = "pressure-energy" in terms
+    visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
+    segments, segment = search.segments, search.segment
+    images, image_kind, separation, image_vel0 = (boundary.images, boundary.image_kind, boundary.separation,
+                                                  boundary.image_vel0)
+
+    @numba.njit(inline="always")
+    def density_sums(i, hi, lane, lanes, s):
+        """sum_j m_j W(r_ij, l) over the neighbours, with l the pair length (h_i + h_j) / 2
+        for fixed h, and particle i's own trial length hi for adaptive h, where
+        sum_j m_j dW/dh comes too (0 otherwise); with pressure-energy, sum_j m_j e_j W and
+        (adaptive h) sum_j m_j e_j dW/dh too (0 otherwise)."""
+        m, h, e = s.m, s.h, s.e
+        rs = 0.0
+        drs = 0.0
+        ys = 0.0
+        dys = 0.0
+        xi = 1.0 / hi
+        seen = 0
+        for img in range(images(i, s)):
+            mirror = image_kind(i, s, img)
+            if mirror < 0:
+                continue
+            for o in range(segments):
+                start, count = segment(i, o, s)
+                j = start + (lane - seen) % lanes
+                seen += count
+                # not range(): with a run-time step it keeps a signed trip count beside j
+                while j < start + count:
+                    u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                    j += lanes
+                    r0, r1, r2 = separation(i, u, s, mirror)
+                    d2 = r0 * r0 + r1 * r1 + r2 * r2
+                    length = hi if adaptive else 0.5 * (hi + h[u])
+                    if d2 < (SUPPORT * length) ** 2:
+                        r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
+                        x = xi if adaptive else 1.0 / length
+                        wij = w(r, x)
+                        rs += m[u] * wij
+                        if pressure_energy:
+                            ys += m[u] * e[u] * wij
+                        if adaptive:
+                            dwdh = -(dim * wij + r * dwdr(r, x)) * x
+                            drs += m[u] * dwdh
+                            if pressure_energy:
+                                dys += m[u] * e[u] * dwdh
+        return rs, drs, ys, dys
+
+    @numba.njit(inline="always")
+    def force_sums(i, lane, lanes, s):
+        """Particle i's pair sums for the forces: acceleration, de/dt, the diffusion part
+        of drho/dt, sum m_j v_ij . grad W_ij, and the largest signal speed."""
+        pos, vel, m, h, rho, e, p, c, omega, par = s.pos, s.vel, s.m, s.h, s.rho, s.e, s.p, s.c, s.omega, s.par
+        alpha, beta, eps, alpha_u, delta = par[ALPHA], par[BETA], par[EPS], par[ALPHA_U], par[DELTA]
+        gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
+        hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]
+        pri = pi / (rhoi * rhoi)
+        # with pressure-energy omega holds A_i, zero where P is uniform, and gri is unused
+        gri = pri / omega[i] if adaptive and not pressure_energy else pri
+        inv_pi = 1.0 / pi
+        xi = 1.0 / hi
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        dei = 0.0
+        drhoi = 0.0
+        divi = 0.0  # sum m_j v_ij . grad W_ij = -rho_i div v_i
+        ai = s.alpha[i] if switch else alpha
+        vsig = 2.0 * ci
+        seen = 0
+        for img in range(images(i, s)):
+            mirror = image_kind(i, s, img)
+            if mirror < 0:
+                continue
+            for o in range(segments):
+                start, count = segment(i, o, s)
+                j = start + (lane - seen) % lanes
+                seen += count
+                # not range(): with a run-time step it keeps a signed trip count beside j
+                while j < start + count:
+                    u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                    itself = j == i and mirror == 0
+                    j += lanes
+                    if itself:
+                        continue
+                    r0, r1, r2 = separation(i, u, s, mirror)
+                    d2 = r0 * r0 + r1 * r1 + r2 * r2
+                    hij = 0.5 * (hi + h[u])
+                    reach = max(hi, h[u]) if adaptive else hij
+                    if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
+                        continue
+                    r = abs(r0) if dim == 1 else math.sqrt(d2)
+                    # 1 / r, 1 / h_j (adaptive) or 1 / h_ij, and 1 / rho_j from one FP64 reciprocal
+                    rhoj = rho[u]
+                    hr = h[u] if adaptive else hij
+                    rh = r * hr
+                    inv = 1.0 / (rh * rhoj)
+                    inv_rh = rhoj * inv
+                    inv_r = hr * inv_rh
+                    inv_rhoj = rh * inv
+                    if adaptive:
+                        fi = dwdr(r, xi) * inv_r
+                        fj = dwdr(r, r * inv_rh) * inv_r
+                        f = 0.5 * (fi + fj)
+                    else:
+                        f = dwdr(r, r * inv_rh) * inv_r  # grad_i W = f * (x_i - x_j)
+                    v0 = vel[0, i] - image_vel0(u, s, mirror)
+                    v1 = vel[1, i] - vel[1, u] if dim > 1 else 0.0
+                    v2 = vel[2, i] - vel[2, u] if dim > 2 else 0.0
+                    vr = v0 * r0 + v1 * r1 + v2 * r2
+                    if switch:  # beta scales with alpha, as Morris & Monaghan take it
+                        aij = 0.5 * (ai + s.alpha[u])
+                        pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
+                    else:
+                        pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, alpha, beta, eps)
+                    if adaptive and pressure_energy:
+                        pe = gm2 * ei * e[u]
+                        gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
+                        coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / p[u] * fj + pij * f)
+                        dei += m[u] * (gi + 0.5 * pij * f) * vr
+                    elif adaptive:
+                        grj = p[u] * inv_rhoj * inv_rhoj / omega[u]
+                        coef = m[u] * (gri * fi + grj * fj + pij * f)
+                        dei += m[u] * (gri * fi + 0.5 * pij * f) * vr
+                    elif pressure_energy:
+                        pe = gm2 * ei * e[u]
+                        coef = m[u] * (pe * (inv_pi + 1.0 / p[u]) + pij) * f
+                        dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
+                    else:
+                        coef = m[u] * (pri + p[u] * inv_rhoj * inv_rhoj + pij) * f
+                        dei += 0.5 * coef * vr
+                    a0 -= coef * r0
+                    if dim > 1:  # r1 = 0 is no zero to the compiler: 0 * inf is NaN
+                        a1 -= coef * r1
+                    if dim > 2:
+                        a2 -= coef * r2
+                    if conductivity:
+                        dei += m[u] * T.price_conductivity(ei, e[u], pi, p[u], rhoi, rhoj, alpha_u) * f * r
+                    if divergence:
+                        divi += m[u] * f * vr
+                    if diffusion:
+                        drhoi += delta * hij * (ci + c[u]) * m[u] * inv_rhoj * (rhoi - rhoj) * f
+                    sig = T.signal_velocity(ci, c[u], vr * inv_r)
+                    vsig = sig if sig > vsig else vsig  # max() orders NaNs too, some eight instructions
+        return a0, a1, a2, dei, drhoi, divi, vsig
+
+    return density_sums, force_sums
