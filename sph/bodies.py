@@ -2,10 +2,12 @@
 kick-drift-kick, the step's close), built from a scene's terms and compiled for both
 backends.
 
-Each body is a plain numba function of (i, s) that does the work of particle i on the
-state record s (sph.state). The CPU backend calls it from a `prange` loop, the CUDA
-backend from a thread, or from a team of threads where the sums over neighbours are
-shared (`make_density_solver`): the physics is one source. A factory closes over
+Each body is a plain numba function of (lo, hi, s) that does the work of particles lo
+to hi - 1 on the state record s (sph.state). The CPU backend calls it on each thread's
+share of the particles, the CUDA backend on one particle a thread (lo, lo + 1), or the
+pair sums from a team of threads that shares them (`make_density_solver`): the physics
+is one source. A call passes the record's 29 arrays, some 200 words: per particle,
+that cost the CPU loop a third of its time. A factory closes over
 exactly the terms a scene asked for, so an unused term is neither compiled nor branched
 on at run time. `s.par` holds the scene's physics parameters (sph.pairs.PAR), read at
 run time, so scenes that differ only in them share one compiled set of bodies."""
@@ -24,10 +26,9 @@ H_ITERATIONS = 30
 H_TOLERANCE = 1e-10
 
 # IEEE arithmetic, as in the CUDA kernels: a division by zero whose result a branch
-# discards must not raise. (The prange loops compiled the bodies this way already; an
-# explicit model lets the CPU backend compile each body once, for a uint64 index.) Only
-# compiled code calls a body, except the simulator's kernels (Python): without the
-# wrappers that convert a Python call's 29 arrays, a scene compiles in a fifth less time.
+# discards must not raise. Only compiled code calls a body, except the simulator's
+# kernels (Python): without the wrappers that convert a Python call's 29 arrays, a scene
+# compiles in a fifth less time.
 WRAPPERS = {} if numba.config.ENABLE_CUDASIM else {"no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 body = numba.njit(error_model="numpy", **WRAPPERS)
 
@@ -43,7 +44,7 @@ def make_bodies(dim, kernel, terms, boundary, reach):
     search = make_search(dim, reach, periodic=mode == 1)
     edges = make_boundary(dim, mode)
     density_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)
-    h_cap, after_drift = search.h_cap, edges.after_drift
+    h_cap, after_drift, cell_of = search.h_cap, edges.after_drift, search.cell_of
 
     @numba.njit(inline="always")
     def h_next(i, hi, rs, drs, s, cap):
@@ -115,10 +116,13 @@ def make_bodies(dim, kernel, terms, boundary, reach):
     solve_alone = make_density_solver(numba.njit(inline="always"), own_sums, alone)
 
     @body
-    def density(i, s):
-        if s.ctl[DONE] != 0.0 or s.kind[i] == FROZEN:
+    def density(lo, hi, s):
+        if s.ctl[DONE] != 0.0:
             return
-        solve_alone(i, True, 0, 0, 0, s)
+        for k in range(lo, hi):
+            i = numba.uint64(k)
+            if s.kind[i] != FROZEN:
+                solve_alone(i, True, 0, 0, 0, s)
 
     @numba.njit(inline="always")
     def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s):
@@ -145,7 +149,7 @@ def make_bodies(dim, kernel, terms, boundary, reach):
         s.dt_i[i] = limit
 
     @body
-    def forces(i, s):
+    def forces(lo, hi, s):
         """Momentum and energy equations in Monaghan's symmetric form; where the scene
         asks for them the continuity equation, density diffusion (Molteni & Colagrossi
         2009, with the pair's h and mean sound speed), artificial conductivity and the
@@ -157,13 +161,16 @@ def make_bodies(dim, kernel, terms, boundary, reach):
         terms are (gamma - 1)^2 e_i e_j (1 / P_i + 1 / P_j) and, in the energy equation,
         (gamma - 1)^2 e_i e_j / P_i, with P the smoothed pressure of the density pass;
         with adaptive h each side takes its own kernel and its factor f_ij = 1 - A_i / e_j."""
-        if s.ctl[DONE] != 0.0 or s.kind[i] == FROZEN:
+        if s.ctl[DONE] != 0.0:
             return
-        a0, a1, a2, dei, drhoi, divi, vsig = force_sums(i, 0, 1, s)
-        force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s)
+        for k in range(lo, hi):
+            i = numba.uint64(k)
+            if s.kind[i] != FROZEN:
+                a0, a1, a2, dei, drhoi, divi, vsig = force_sums(i, 0, 1, s)
+                force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s)
 
     @body
-    def advance(i, s):
+    def advance(lo, hi, s):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
         v, e (and rho) at the end of the step; keep the old rates for the correction.
         Frozen particles keep their state and drift with their own velocity, so a buffer
@@ -171,60 +178,73 @@ def make_bodies(dim, kernel, terms, boundary, reach):
         if s.ctl[DONE] != 0.0:
             return
         dt = s.ctl[DT]
-        pos, vel = s.pos, s.vel
-        if s.kind[i] == FROZEN:
-            for k in range(dim):
-                pos[k, i] += vel[k, i] * dt
+        pos, vel, e, rho = s.pos, s.vel, s.e, s.rho
+        for k in range(lo, hi):
+            i = numba.uint64(k)
+            if s.kind[i] == FROZEN:
+                for d in range(dim):
+                    pos[d, i] += vel[d, i] * dt
+                after_drift(i, s)
+                continue
+            for d in range(dim):
+                a = s.acc[d, i]
+                pos[d, i] += (vel[d, i] + 0.5 * dt * a) * dt
+                vel[d, i] += a * dt
+                s.acc_old[d, i] = a
             after_drift(i, s)
-            return
-        for k in range(dim):
-            a = s.acc[k, i]
-            pos[k, i] += (vel[k, i] + 0.5 * dt * a) * dt
-            vel[k, i] += a * dt
-            s.acc_old[k, i] = a
-        after_drift(i, s)
-        s.e[i] += s.de[i] * dt
-        s.de_old[i] = s.de[i]
-        if switch:
-            s.alpha[i] += s.dalpha[i] * dt
-            s.dalpha_old[i] = s.dalpha[i]
-        if continuity:
-            s.rho[i] += s.drho[i] * dt
-            s.drho_old[i] = s.drho[i]
-            s.p[i] = T.pressure(s.rho[i], s.e[i], s.par[GAMMA])
-            s.c[i] = T.sound_speed(s.rho[i], s.p[i], s.par[GAMMA])
+            e[i] += s.de[i] * dt
+            s.de_old[i] = s.de[i]
+            if switch:
+                s.alpha[i] += s.dalpha[i] * dt
+                s.dalpha_old[i] = s.dalpha[i]
+            if continuity:
+                rho[i] += s.drho[i] * dt
+                s.drho_old[i] = s.drho[i]
+                s.p[i] = T.pressure(rho[i], e[i], s.par[GAMMA])
+                s.c[i] = T.sound_speed(rho[i], s.p[i], s.par[GAMMA])
 
     @body
-    def correct(i, s):
+    def correct(lo, hi, s):
         """Second kick: replace the predicted half of the step by the new rates, then
-        check the particle's state; returns its failure code (0: none), which the loops
-        reduce to the lowest (deterministic)."""
-        if s.ctl[DONE] != 0.0 or s.kind[i] == FROZEN:
-            return 0
+        check the particle's state; its failure code goes to s.code (0: none), which the
+        loops reduce to the lowest (deterministic)."""
+        if s.ctl[DONE] != 0.0:
+            return
         half = 0.5 * s.ctl[DT]
         pos, vel, rho, e = s.pos, s.vel, s.rho, s.e
-        code = 0
-        for k in range(dim):
-            vel[k, i] += (s.acc[k, i] - s.acc_old[k, i]) * half
-            if not math.isfinite(vel[k, i]):
-                code = 4
-            if not math.isfinite(pos[k, i]):
-                code = 3
-        e[i] += (s.de[i] - s.de_old[i]) * half
-        if switch:  # clipped: one explicit step at a strong shock can overshoot alpha
-            s.alpha[i] = min(max(s.alpha[i] + (s.dalpha[i] - s.dalpha_old[i]) * half, s.par[ALPHA_MIN]),
-                             s.par[ALPHA])
-        if not (e[i] > 0.0 and math.isfinite(e[i])):
-            code = 2
-        if continuity:
-            rho[i] += (s.drho[i] - s.drho_old[i]) * half
-            s.p[i] = T.pressure(rho[i], e[i], s.par[GAMMA])
-            s.c[i] = T.sound_speed(rho[i], s.p[i], s.par[GAMMA])
-        if not (rho[i] > 0.0 and math.isfinite(rho[i])):
-            code = 1
-        if code == 0:
-            return 0
-        return s.pid[i] * 8 + code
+        for k in range(lo, hi):
+            i = numba.uint64(k)
+            s.code[i] = 0
+            if s.kind[i] == FROZEN:
+                continue
+            code = 0
+            for d in range(dim):
+                vel[d, i] += (s.acc[d, i] - s.acc_old[d, i]) * half
+                if not math.isfinite(vel[d, i]):
+                    code = 4
+                if not math.isfinite(pos[d, i]):
+                    code = 3
+            e[i] += (s.de[i] - s.de_old[i]) * half
+            if switch:  # clipped: one explicit step at a strong shock can overshoot alpha
+                s.alpha[i] = min(max(s.alpha[i] + (s.dalpha[i] - s.dalpha_old[i]) * half, s.par[ALPHA_MIN]),
+                                 s.par[ALPHA])
+            if not (e[i] > 0.0 and math.isfinite(e[i])):
+                code = 2
+            if continuity:
+                rho[i] += (s.drho[i] - s.drho_old[i]) * half
+                s.p[i] = T.pressure(rho[i], e[i], s.par[GAMMA])
+                s.c[i] = T.sound_speed(rho[i], s.p[i], s.par[GAMMA])
+            if not (rho[i] > 0.0 and math.isfinite(rho[i])):
+                code = 1
+            if code != 0:
+                s.code[i] = s.pid[i] * 8 + code
+
+    @body
+    def keys(lo, hi, s):
+        """Each particle's cell."""
+        for k in range(lo, hi):
+            i = numba.uint64(k)
+            s.keys[i] = cell_of(i, s)
 
     @body
     def finish(ctl, fail):
@@ -254,7 +274,7 @@ def make_bodies(dim, kernel, terms, boundary, reach):
 
     # what the code depends on (the mode: free and open ends compile alike), the disk cache's key
     return {"spec": (dim, kernel, tuple(sorted(terms)), mode, reach),
-            "cell_of": search.cell_of, "density": density, "forces": forces, "advance": advance,
+            "cell_of": cell_of, "keys": keys, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": "density-diffusion" in terms,
             "divergence": continuity or switch, "density_sums": density_sums,

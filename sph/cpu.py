@@ -11,11 +11,7 @@ compiles), so the sort's helpers avoid what numba compiles slowly: slice assignm
 mergesort (~3 s); a counting sort over the cells, stable like the mergesort, gives the
 same order. `jit_cache` keeps a scene's compiled loops on disk for later processes.
 
-The bodies take the particle index as uint64: a prange loop's index is unsigned inside
-its parallel loop but signed when the caller is first typed, so without the cast every
-body would compile twice per scene specification."""
-from collections import namedtuple
-
+"""
 import numba
 import numpy as np
 
@@ -24,9 +20,6 @@ from sph.state import DONE, DT_MIN, FROZEN, PERMUTED, STEPS, make_move, record
 from sph.step import ended, make_step_plan
 from sph.threads import ThreadChoice
 
-# what the CPU's phases work in beside the state: the sort's spare copy of the carried
-# fields, and each particle's failure code of the correction
-Work = namedtuple("Work", ("spare", "codes"))
 
 
 _move = make_move(numba.njit(inline="always"))
@@ -63,59 +56,57 @@ def _sort_by_keys(s, spare):
         _move(k, k, spare, s)
 
 
-def phases(bodies):
-    """The step's phases as the CPU runs them: each particle's body in a prange loop."""
-    cell_of, density, forces, advance, correct, finish = (
-        bodies[k] for k in ("cell_of", "density", "forces", "advance", "correct", "finish"))
-    jit = numba.njit(inline="always")  # into the time loop, compiled parallel: one compile of its prange loops
+def _shares(body):
+    """A phase that runs body(lo, hi, s) on each thread's share of the particles. (A prange
+    loop loses stores made through a record's field, numba 0.68: the stores are the
+    body's.)"""
+    @numba.njit(inline="always")
+    def phase(step, s, w):
+        n = s.pid.size
+        shares = numba.get_num_threads()
+        size = (n + shares - 1) // shares
+        for k in numba.prange(shares):
+            body(k * size, min(n, (k + 1) * size), s)
+    return phase
 
-    @jit
-    def advance_all(step, s, w):
-        for i in numba.prange(s.pid.size):
-            advance(np.uint64(i), s)
+
+def phases(bodies):
+    """The step's phases as the CPU runs them: the bodies on each thread's share."""
+    keys, density, forces, advance, correct, finish = (
+        bodies[k] for k in ("keys", "density", "forces", "advance", "correct", "finish"))
+    jit = numba.njit(inline="always")  # into the time loop, compiled parallel: one compile of its prange loops
+    keys_all, forces_all, correct_all = _shares(keys), _shares(forces), _shares(correct)
 
     @jit
     def sort(step, s, w):
         """Stable sort by cell (ties keep the current order), as the CUDA counting sort."""
         if s.ctl[DONE] != 0.0:
             return
-        keys = s.keys  # a prange loop loses stores made through a record's field (numba 0.68)
-        for i in numba.prange(keys.size):
-            keys[i] = cell_of(np.uint64(i), s)
-        _sort_by_keys(s, w.spare)
+        keys_all(step, s, w)
+        _sort_by_keys(s, w)
 
     @jit
-    def density_all(step, s, w):
-        for i in numba.prange(s.pid.size):
-            density(np.uint64(i), s)
-
-    @jit
-    def forces_all(step, s, w):
-        n = s.pid.size
-        for i in numba.prange(n):
-            forces(np.uint64(i), s)
+    def forces_and_limit(step, s, w):
+        forces_all(step, s, w)
         dt_min = np.inf
-        for i in range(n):
+        for i in range(s.pid.size):
             if s.kind[i] != FROZEN:
                 dt_min = min(dt_min, s.dt_i[i])
         s.ctl[DT_MIN] = dt_min
 
     @jit
-    def correct_all(step, s, w):
-        n = s.pid.size
-        codes = w.codes
-        for i in numba.prange(n):
-            codes[i] = correct(np.uint64(i), s)
-        for i in range(n):
-            if codes[i] != 0:
-                s.fail[0] = min(s.fail[0], codes[i])
+    def correct_and_check(step, s, w):
+        correct_all(step, s, w)
+        for i in range(s.pid.size):
+            if s.code[i] != 0:
+                s.fail[0] = min(s.fail[0], s.code[i])
 
     @jit
     def close(step, s, w):
         finish(s.ctl, s.fail)
 
-    return {"advance": advance_all, "sort": sort, "density": density_all, "forces": forces_all,
-            "correct": correct_all, "finish": close, "done": jit(ended)}
+    return {"advance": _shares(advance), "sort": sort, "density": _shares(density), "forces": forces_and_limit,
+            "correct": correct_and_check, "finish": close, "done": jit(ended)}
 
 
 def build(bodies):
@@ -141,8 +132,8 @@ class CpuBackend:
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}
         self.record = record(self.s)
-        spare = record({**self.s, **{k: np.empty_like(self.s[k]) for k in PERMUTED}})
-        self.work = Work(spare, np.zeros(self.s["pid"].size, dtype=np.int64))
+        # what the phases work in beside the state: the sort's spare copy of the carried fields
+        self.work = record({**self.s, **{k: np.empty_like(self.s[k]) for k in PERMUTED}})
         self.threads = ThreadChoice(self.policy)  # a run's own speeds: not the compiling warm-up's
 
     def init(self):

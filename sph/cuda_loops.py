@@ -84,13 +84,13 @@ def build(bodies, stamped=False):
     def k_density(s):
         i = cuda.grid(1)
         if i < s.m.size:
-            density(i, s)
+            density(i, i + 1, s)
 
     @cuda.jit
     def k_forces(s):
         i = cuda.grid(1)
         if i < s.m.size:
-            forces(i, s)
+            forces(i, i + 1, s)
 
     @cuda.jit
     def k_advance(s):
@@ -98,15 +98,15 @@ def build(bodies, stamped=False):
         if i == 0 and s.ctl[DONE] == 0.0:  # this step's reduction starts afresh; the last one's
             s.ctl[DT_MIN] = math.inf       # minimum stayed readable, as on the CPU
         if i < s.rho.size:
-            advance(i, s)
+            advance(i, i + 1, s)
 
     @cuda.jit
     def k_correct(s):
         i = cuda.grid(1)
         if i < s.rho.size:
-            code = correct(i, s)
-            if code != 0:
-                cuda.atomic.min(s.fail, 0, code)
+            correct(i, i + 1, s)
+            if s.code[i] != 0:
+                cuda.atomic.min(s.fail, 0, s.code[i])
 
     @cuda.jit
     def k_finish(s):
@@ -117,7 +117,7 @@ def build(bodies, stamped=False):
     @device
     def block_advance(step, s, w):
         for i in range(cuda.threadIdx.x, s.pid.size, cuda.blockDim.x):  # the sort's keys: the same threads
-            advance(i, s)
+            advance(i, i + 1, s)
 
     @device
     def block_sort_phase(step, s, w):
@@ -127,14 +127,14 @@ def build(bodies, stamped=False):
     @device
     def block_density(step, s, w):
         for i in range(cuda.threadIdx.x, s.pid.size, cuda.blockDim.x):
-            density(i, s)
+            density(i, i + 1, s)
         cuda.syncthreads()
 
     @device
     def block_forces(step, s, w):
         mine = math.inf
         for i in range(cuda.threadIdx.x, s.pid.size, cuda.blockDim.x):
-            forces(i, s)
+            forces(i, i + 1, s)
             if s.kind[i] != FROZEN:
                 mine = min(mine, s.dt_i[i])
         least = _block_min(mine)
@@ -144,9 +144,9 @@ def build(bodies, stamped=False):
     @device
     def block_correct(step, s, w):
         for i in range(cuda.threadIdx.x, s.pid.size, cuda.blockDim.x):
-            code = correct(i, s)
-            if code != 0:
-                cuda.atomic.min(s.fail, 0, code)
+            correct(i, i + 1, s)
+            if s.code[i] != 0:
+                cuda.atomic.min(s.fail, 0, s.code[i])
         cuda.syncthreads()
 
     @device
@@ -277,9 +277,9 @@ def build(bodies, stamped=False):
     @device
     def grid_correct(step, s, w):
         for i in range(cuda.grid(1), s.pid.size, cuda.gridsize(1)):
-            code = correct(i, s)
-            if code != 0:
-                cuda.atomic.min(s.fail, 0, code)
+            correct(i, i + 1, s)
+            if s.code[i] != 0:
+                cuda.atomic.min(s.fail, 0, s.code[i])
         mark(w.stamps, step, 7)
         cuda.cg.this_grid().sync()
 

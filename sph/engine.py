@@ -206,6 +206,7 @@ def initial_state(scene):
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
         "fail": np.array([S.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
+        "code": z(n, np.int64),
         "par": np.array([float(getattr(scene, name)) for name in PAR])})
     return {k: state[k] for k in STATE}
 

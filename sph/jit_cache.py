@@ -5,7 +5,7 @@ Compiling a scene specification's loops costs 15-20 s on two cores, in every pro
 own `cache=True` cannot serve them: they are closures over the scene's bodies, its key
 hashes the closure's contents, and a dispatcher pickles with a per-process uuid, so every
 process would miss. Nor does numba notice a change in another file, and the loops compile
-in code from bodies.py, kernels.py and physics.py. The key here is the scene's compile key,
+in code from the package's other modules (bodies, pairs, terms, kernels...). The key here is the scene's compile key,
 the bytes of every module of this package, numba's version and the compile options read
 from its config; numba adds the signature (so the precision), the CPU and its features,
 and drops an entry when the stamp of the file defining the function changes.

@@ -78,7 +78,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
     def force_sums(i, lane, lanes, s):
         """Particle i's pair sums for the forces: acceleration, de/dt, the diffusion part
         of drho/dt, sum m_j v_ij . grad W_ij, and the largest signal speed."""
-        pos, vel, m, h, rho, e, p, c, omega, par = s.pos, s.vel, s.m, s.h, s.rho, s.e, s.p, s.c, s.omega, s.par
+        vel, m, h, rho, e, p, c, omega, par = s.vel, s.m, s.h, s.rho, s.e, s.p, s.c, s.omega, s.par
         alpha, beta, eps, alpha_u, delta = par[ALPHA], par[BETA], par[EPS], par[ALPHA_U], par[DELTA]
         gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
         hi, rhoi, pi, ci, ei = h[i], rho[i], p[i], c[i], e[i]

@@ -40,6 +40,7 @@ FIELDS = (
     ("dalpha", "particle", False),
     ("dalpha_old", "particle", True),
     ("omega", "particle", False),
+    ("code", "particle", False),
     ("par", "case", False),
 )
 STATE = tuple(name for name, _, _ in FIELDS)

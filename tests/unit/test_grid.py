@@ -36,27 +36,23 @@ def test_a_periodic_box_needs_three_supports(supports, ok):
 @pytest.mark.parametrize("precision", engine.PRECISIONS)
 def test_the_cpu_sort_is_stable_and_builds_the_cell_lists(precision):
     from sph.cpu import _sort_by_keys
+    from sph.state import PERMUTED, record
     rng = np.random.default_rng(3)
     n, ncells = 500, 37
     keys = rng.integers(0, ncells, n)  # many ties: a stable sort keeps their order
-
-    def real(name, shape):  # stored as the engine stores it (float32 mixes two dtypes)
-        return rng.random(shape).astype(engine.field_dtype(name, precision))
-
-    per = {name: real(name, n) for name in ("m", "h", "rho", "e", "p", "c", "de_old", "drho_old", "alpha", "dalpha_old")}
-    pos, vel, acc_old = (real(name, (1, n)) for name in ("pos", "vel", "acc_old"))
-    pid, kind = np.arange(n, dtype=np.int64), rng.integers(0, 3, n).astype(np.int32)
-    before = {"pos": pos.copy(), "vel": vel.copy(), "acc_old": acc_old.copy(), "kind": kind.copy(),
-              **{k: v.copy() for k, v in per.items()}}
-    cell_start, cell_count = np.zeros(ncells, np.int64), np.zeros(ncells, np.int64)
-    _sort_by_keys(pid, pos, vel, acc_old, per["m"], per["h"], per["rho"], per["e"], per["p"], per["c"],
-                  per["de_old"], per["drho_old"], kind, keys, cell_start, cell_count, per["alpha"], per["dalpha_old"])
+    scene = _periodic(1.0, n)
+    scene.precision = precision
+    host = engine.initial_state(scene)  # every field stored as the engine stores it (float32 mixes two)
+    for name in PERMUTED:
+        host[name] = rng.random(host[name].shape).astype(host[name].dtype) if name != "pid" else host[name]
+    host["kind"] = rng.integers(0, 3, n).astype(np.int32)
+    host.update(keys=keys, cell_start=np.zeros(ncells, np.int64), cell_count=np.zeros(ncells, np.int64))
+    before = {k: v.copy() for k, v in host.items()}
+    spare = record({**host, **{k: np.empty_like(host[k]) for k in PERMUTED}})
+    _sort_by_keys(record(host), spare)
     order = np.argsort(keys, kind="stable")
-    assert np.array_equal(pid, order)
-    for name, v in (("pos", pos), ("vel", vel), ("acc_old", acc_old)):
-        assert np.array_equal(v, before[name][:, order]), name
-    assert np.array_equal(kind, before["kind"][order])
-    for name, v in per.items():
-        assert np.array_equal(v, before[name][order]), name
-    assert np.array_equal(cell_count, np.bincount(keys, minlength=ncells))
-    assert np.array_equal(cell_start, np.concatenate([[0], np.cumsum(cell_count)[:-1]]))
+    assert np.array_equal(host["pid"], order)
+    for name in PERMUTED:
+        assert np.array_equal(host[name], before[name][..., order]), name
+    assert np.array_equal(host["cell_count"], np.bincount(keys, minlength=ncells))
+    assert np.array_equal(host["cell_start"], np.concatenate([[0], np.cumsum(host["cell_count"])[:-1]]))

@@ -7,6 +7,7 @@ import pytest
 
 from sph import engine
 from sph.cpu import CpuBackend
+from sph.state import FROZEN
 
 DW = {0.5: -0.625, 1.0: -0.5}  # dW/dr for the cubic spline in 1D, h = 1
 BASE = ("momentum", "energy", "monaghan-viscosity")
@@ -211,4 +212,4 @@ def test_free_and_open_ends_share_one_compile_and_only_open_turns_a_leaver_into_
     assert engine.compile_key(_scene(terms, boundary="free")) == engine.compile_key(_scene(terms, boundary="open"))
     assert list(kinds["free"]) == [0, 0, 0]
     left = (x_open < 0.0) | (x_open > 1.0)  # the domain is [0, 1]; the fast particle is past x = 1
-    assert left[2] and list(kinds["open"] == engine.B.FROZEN) == list(left)
+    assert left[2] and list(kinds["open"] == FROZEN) == list(left)
