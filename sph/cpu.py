@@ -56,14 +56,19 @@ def _sort_by_keys(s, spare):
         _move(k, k, spare, s)
 
 
+# a phase's shares of the particles: one a thread where all run, and where fewer run
+# (sph.threads) one thread takes several; a constant, since jitted code that asks numba
+# for the thread count cannot be cached on disk (a part of the cache key: sph.jit_cache)
+SHARES = numba.config.NUMBA_NUM_THREADS
+
+
 def _shares(body):
-    """A phase that runs body(lo, hi, s) on each thread's share of the particles. (A prange
-    loop loses stores made through a record's field, numba 0.68: the stores are the
-    body's.)"""
+    """A phase that runs body(lo, hi, s) on each share of the particles. (A prange loop
+    loses stores made through a record's field, numba 0.68: the stores are the body's.)"""
     @numba.njit(inline="always")
     def phase(step, s, w):
         n = s.pid.size
-        shares = numba.get_num_threads()
+        shares = SHARES
         size = (n + shares - 1) // shares
         for k in numba.prange(shares):
             body(k * size, min(n, (k + 1) * size), s)
