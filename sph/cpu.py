@@ -12,6 +12,8 @@ mergesort (~3 s); a counting sort over the cells, stable like the mergesort, giv
 same order. `jit_cache` keeps a scene's compiled loops on disk for later processes.
 
 """
+from collections import namedtuple
+
 import numba
 import numpy as np
 
@@ -56,10 +58,10 @@ def _sort_by_keys(s, spare):
         _move(k, k, spare, s)
 
 
-# a phase's shares of the particles: one a thread where all run, and where fewer run
-# (sph.threads) one thread takes several; a constant, since jitted code that asks numba
-# for the thread count cannot be cached on disk (a part of the cache key: sph.jit_cache)
-SHARES = numba.config.NUMBA_NUM_THREADS
+# what the phases work in beside the state: the sort's spare copy of the carried fields,
+# and the number of shares a phase cuts the particles into, one a thread, set before each
+# call (jitted code that asks numba for the thread count cannot be cached on disk)
+Work = namedtuple("Work", ("spare", "shares"))
 
 
 def _shares(body):
@@ -68,7 +70,7 @@ def _shares(body):
     @numba.njit(inline="always")
     def phase(step, s, w):
         n = s.pid.size
-        shares = SHARES
+        shares = w.shares[0]
         size = (n + shares - 1) // shares
         for k in numba.prange(shares):
             body(k * size, min(n, (k + 1) * size), s)
@@ -88,7 +90,7 @@ def phases(bodies):
         if s.ctl[DONE] != 0.0:
             return
         keys_all(step, s, w)
-        _sort_by_keys(s, w)
+        _sort_by_keys(s, w.spare)
 
     @jit
     def forces_and_limit(step, s, w):
@@ -137,16 +139,21 @@ class CpuBackend:
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}
         self.record = record(self.s)
-        # what the phases work in beside the state: the sort's spare copy of the carried fields
-        self.work = record({**self.s, **{k: np.empty_like(self.s[k]) for k in PERMUTED}})
+        self.work = Work(record({**self.s, **{k: np.empty_like(self.s[k]) for k in PERMUTED}}),
+                         np.ones(1, dtype=np.int64))
         self.threads = ThreadChoice(self.policy)  # a run's own speeds: not the compiling warm-up's
 
+    def _run(self, steps):
+        self.work.shares[0] = numba.get_num_threads()  # as the thread policy set it for this call
+        self._loop(steps, self.record, self.work)
+
     def init(self):
+        self.work.shares[0] = numba.get_num_threads()
         self._rates(0, self.record, self.work)
-        self._loop(0, self.record, self.work)  # no step: the loop's closing finish alone
+        self._run(0)  # no step: the loop's closing finish alone
 
     def run_steps(self, steps):
-        self.threads.run(lambda k: self._loop(k, self.record, self.work), steps, lambda: self.s["ctl"][STEPS])
+        self.threads.run(self._run, steps, lambda: self.s["ctl"][STEPS])
 
     def control(self):
         return self.s["ctl"].copy(), self.s["fail"].copy()

@@ -45,10 +45,9 @@ TAG_DIGITS, KEY_DIGITS = 12, 16  # of the tag and the key in a file's name
 
 def build_tag():
     """What every key shares: the sources of this package, numba's version and the compile
-    options read from its config (the thread count too: sph.cpu.SHARES). Part of the
-    file names, so files of other tags can go."""
+    options read from its config. Part of the file names, so files of other tags can go."""
     c = numba.config
-    parts = (_package_digest(), numba.__version__, c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT, c.NUMBA_NUM_THREADS)
+    parts = (_package_digest(), numba.__version__, c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT)
     return hashlib.sha256(repr(parts).encode()).hexdigest()[:TAG_DIGITS]
 
 
