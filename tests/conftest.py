@@ -20,9 +20,9 @@ def toro_table():
 
 
 def pytest_collection_modifyitems(items):
-    """Tests that wait on a background process (a module with SIM_SCRIPT or PTX_SCRIPT:
+    """Tests that wait on a background process (a module with SIM_SCRIPT(S) or PTX_SCRIPT:
     tests/consistency/background.py) run last: the processes start when collection ends
     and run beside the rest of the suite, which then need not wait on them at its start."""
-    waits = [any(getattr(getattr(item, "module", None), attr, None) for attr in ("SIM_SCRIPT", "PTX_SCRIPT"))
+    waits = [any(getattr(getattr(item, "module", None), attr, None) for attr in ("SIM_SCRIPT", "SIM_SCRIPTS", "PTX_SCRIPT"))
              for item in items]
     items[:] = [item for item, w in zip(items, waits) if not w] + [item for item, w in zip(items, waits) if w]

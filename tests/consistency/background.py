@@ -17,12 +17,14 @@ _RESULTS = {}
 
 
 def launch(script, simulator=True):
+    """Start `script` ("name.py" and its arguments, space-separated) unless it runs."""
     if script not in _RUNS:
         env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1" if simulator else "0", PYTHONPATH=str(ROOT))
         out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")
         # at the lowest priority: they take the cores the suite leaves idle (on the 2-core CI
         # machine, at equal priority they slowed the suite's compiles and timed runs)
-        proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / script)], env=env,
+        name, *args = script.split()
+        proc = subprocess.Popen([sys.executable, str(ROOT / "tests/consistency" / name), *args], env=env,
                                 stdout=out, stderr=err, text=True, cwd=ROOT, preexec_fn=lambda: os.nice(19))
         _RUNS[script] = (proc, out, err)
 

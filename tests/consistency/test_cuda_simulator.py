@@ -7,12 +7,18 @@ import pytest
 import background
 
 
-SIM_SCRIPT = "sim_compare.py"  # started by conftest when collection ends
+# started by conftest when collection ends: two processes, about equal, so that the
+# simulator's share of the suite runs on both cores once the rest is done
+SIM_SCRIPTS = ("sim_compare.py walls-summation sod-every-term",
+               "sim_compare.py sod-summation wave-continuity-periodic sod-float32 sod-tiny")
 
 
 @pytest.fixture(scope="module")
 def differences():
-    return background.result(SIM_SCRIPT)
+    out = {}
+    for script in SIM_SCRIPTS:
+        out.update(background.result(script))
+    return out
 
 
 CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
