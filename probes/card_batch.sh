@@ -66,8 +66,8 @@ bench_at prev
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m probes.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1; snap
 # a 256-thread grid loop (static: 255 registers and no spills, against 64 and 452 B of spill stores)
 rm -rf /tmp/next2 && mkdir /tmp/next2 && cp -r sph studies /tmp/next2
-sed -i 's/^SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024 /SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 256 /' /tmp/next2/sph/cuda.py
-grep -c "else 256 " /tmp/next2/sph/cuda.py > $OUT/next2_patched.txt
+sed -i 's/^SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024 /SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 256 /' /tmp/next2/sph/cuda_sort.py
+grep -c "else 256 " /tmp/next2/sph/cuda_sort.py > $OUT/next2_patched.txt
 (cd /tmp/next2 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m probes.bench_grid --n --out $OUT/grid_next2.nc) > $OUT/grid_next2.log 2>&1; snap
 # the candidate must give main's grid-loop results bit for bit
 timeout 60 python3 -m studies.cli run sod-seed --backend cuda --out $OUT/seed_main.nc > $OUT/seed_main.log 2>&1; snap
