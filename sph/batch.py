@@ -28,7 +28,7 @@ def run_batch(scenes, check_every=64):
     the dict engine.run returns (wall_s: the batch's time loop over the number of cases;
     batch_wall_s, batch_size; loop 'batch') or the SimulationError that stopped it."""
     from numba import cuda
-    from sph.cuda import SCAN_THREADS, CudaBackend, bare, work
+    from sph.cuda import SCAN_THREADS, CudaBackend, Work, bare
     keys = {batch_key(s) for s in scenes}
     if len(keys) != 1 or None in keys:
         raise engine.SceneError("scenes: a batch needs scenes of one compiled specification, "
@@ -57,7 +57,8 @@ def run_batch(scenes, check_every=64):
     order = cuda.device_array(int(offsets[-1]), dtype=np.int64)
     cursor = cuda.device_array(int(cell_offsets[-1]), dtype=np.int64)
     d_off, d_cells = cuda.to_device(offsets), cuda.to_device(cell_offsets)
-    w = work(order, cursor, spare, cuda.device_array((0, 1, 1), dtype=np.int64))
+    w = Work(order, cursor, bare(spare), cuda.device_array((0, 1, 1), dtype=np.int64),
+             cuda.device_array((1, 3), dtype=np.float64))  # no clock marks; the team buffer's placeholder
     start = time.perf_counter()
     while True:
         kernel[len(scenes), SCAN_THREADS](check_every, d_off, d_cells, bare(s), w)

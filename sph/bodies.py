@@ -6,8 +6,8 @@ Each body is a plain numba function of (lo, hi, s) that does the work of particl
 to hi - 1 on the state record s (sph.state). The CPU backend calls it on each thread's
 share of the particles, the CUDA backend on one particle a thread (lo, lo + 1), or the
 pair sums from a team of threads that shares them (`make_density_solver`): the physics
-is one source. A call passes the record's 29 arrays, some 200 words: per particle,
-that cost the CPU loop a third of its time. A factory closes over
+is one source. A range, because a call passes every array of the record, some 200
+words: once a particle, that was a third of the CPU loop's time. A factory closes over
 exactly the terms a scene asked for, so an unused term is neither compiled nor branched
 on at run time. `s.par` holds the scene's physics parameters (sph.pairs.PAR), read at
 run time, so scenes that differ only in them share one compiled set of bodies."""
@@ -27,7 +27,7 @@ H_TOLERANCE = 1e-10
 
 # IEEE arithmetic, as in the CUDA kernels: a division by zero whose result a branch
 # discards must not raise. Only compiled code calls a body, except the simulator's
-# kernels (Python): without the wrappers that convert a Python call's 29 arrays, a scene
+# kernels (Python): without the wrappers that convert a Python call's record, a scene
 # compiles in a fifth less time.
 WRAPPERS = {} if numba.config.ENABLE_CUDASIM else {"no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 body = numba.njit(error_model="numpy", **WRAPPERS)

@@ -22,8 +22,6 @@ from sph.state import DONE, DT_MIN, FROZEN, PERMUTED, STEPS, make_move, record
 from sph.step import ended, make_step_plan
 from sph.threads import ThreadChoice
 
-
-
 _move = make_move(numba.njit(inline="always"))
 
 
@@ -118,7 +116,8 @@ def phases(bodies):
 
 def build(bodies):
     """Compile (rates, time_loop) for one set of bodies (sph.step)."""
-    rates, time_loop = make_step_plan(numba.njit(parallel=True, error_model="numpy"), phases(bodies), bodies["continuity"])
+    jit = numba.njit(parallel=True, error_model="numpy")  # the bodies' arithmetic model
+    rates, time_loop = make_step_plan(jit, phases(bodies), bodies["continuity"])
     for compiled in (rates, time_loop):
         jit_cache.install(compiled, bodies["spec"])
     return rates, time_loop

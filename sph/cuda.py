@@ -91,12 +91,6 @@ def bare(rec):
     return type(rec)(*[getattr(a, "_ary", a) for a in rec])
 
 
-def work(order, cursor, spare, stamps):
-    """A loop's Work; the team buffer is the grid kernel's own (shared memory), so this
-    holds a placeholder of its type."""
-    return Work(order, cursor, bare(spare), stamps, cuda.device_array((1, 3), dtype=np.float64))
-
-
 class CudaBackend:
     name = "cuda"
 
@@ -132,6 +126,8 @@ class CudaBackend:
         self.tile_sums, self.tile_offsets, self.tile_cursor = (cuda.device_array(tiles, dtype=np.int64)
                                                                for _ in range(3))
         self.no_stamps = cuda.device_array((0, GRID_MARKS, 1), dtype=np.int64)
+        # the grid kernel's team buffer is its own (shared memory): Work holds one of its type
+        self.no_buf = cuda.device_array((1, 3), dtype=np.float64)
 
     @property
     def s(self):
@@ -191,7 +187,8 @@ class CudaBackend:
         time_loop(0, self.rec, None)  # no step: the loop's closing finish alone
 
     def _work(self, stamps):
-        return work(self.order, self.cursor, self.spare, stamps)
+        """The loops' Work: the spare as it is now (the per-phase gather swaps it)."""
+        return Work(self.order, self.cursor, bare(self.spare), stamps, self.no_buf)
 
     def run_steps(self, steps, stamps=None):
         """Advance `steps` steps (fewer where the run ends). In the grid loop, `stamps`

@@ -47,7 +47,6 @@ STATE = tuple(name for name, _, _ in FIELDS)
 EXTENT = {name: extent for name, extent, _ in FIELDS}
 PERMUTED = tuple(name for name, _, carried in FIELDS if carried)
 PER_CASE = tuple(name for name in STATE if EXTENT[name] == "case")
-PER_CELL = tuple(name for name in STATE if EXTENT[name] == "cell")
 
 State = namedtuple("State", STATE)
 

@@ -29,8 +29,8 @@ BYTES_READ = {
 BYTES_WRITTEN = {
     "advance": ("pos", "vel", "acc_old", "e", "de_old"), "keys": ("keys",), "count": (),
     "scan": (), "scatter": ("order",), "gather": S.PERMUTED, "density": ("rho", "p", "c"),
-    "forces": ("acc", "de", "dt_i"), "reduce_dt": (), "correct": ("vel", "e"), "finish": ()}
-INTEGER_SIZE = {"kind": 4, "pid": 8, "keys": 8, "order": 8}
+    "forces": ("acc", "de", "dt_i"), "reduce_dt": (), "correct": ("vel", "e", "code"), "finish": ()}
+INTEGER_SIZE = {"kind": 4, "pid": 8, "keys": 8, "order": 8, "code": 8}
 # up to about 1e5 particles (block 0 alone sorts in the grid loop: ~100 a thread there)
 GRID_LOOP_BENCH_MAX = 200_000
 
