@@ -3,9 +3,16 @@ image, a wall's mirror image), which images a particle sees, and what a drift ac
 does (back into a periodic box; an open end's buffer particle joins the fluid inside, a
 fluid particle leaving becomes buffer).
 
-Modes: free (0), periodic (1), walls (2). Any axis may be free or periodic; walls and open
-ends are on axis 0. Open ends compile as free ends: whether they are open is read at run
-time from grid_f, the grid's values (sph.neighbours)."""
+Modes: free (0), periodic (1), walls (2). Any axis may be free, periodic or walled; open
+ends are on axis 0 (buffer particles feed the flow along x). Open ends compile as free
+ends: whether they are open is read at run time from grid_f, the grid's values
+(sph.neighbours).
+
+A particle within a support of a wall sees every neighbour's mirror image across it as
+well, and near a corner of walls the images across each of them and across both: a
+mirror code holds, per axis k, 0 (no mirror), 1 (the lower wall) or 2 (the upper) in bits
+2k and 2k + 1. An image within reach of i is a neighbour within reach of i mirrored, so
+the cells around i hold every candidate."""
 import math
 from types import SimpleNamespace
 
@@ -16,7 +23,7 @@ from sph.state import FROZEN
 
 BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
 # the modes an axis other than 0 may have
-TRANSVERSE = ("free", "periodic")
+TRANSVERSE = ("free", "periodic", "walls")
 
 
 def wrap_mask(modes):
@@ -24,14 +31,38 @@ def wrap_mask(modes):
     return sum(1 << k for k, mode in enumerate(modes) if mode == 1)
 
 
+def grid_slots(dim):
+    """Where grid_f holds the walls' lower and upper positions (one per axis) and the
+    open-ends flag."""
+    return 3 * dim, 4 * dim, 5 * dim
+
+
 def make_boundary(dim, modes):
     """The boundary functions for per-axis modes (a tuple of dim BOUNDARY_MODES values)."""
     wrap = wrap_mask(modes)
-    walls = modes[0] == 2
-    wall_lo, wall_hi, open_end = 3 * dim, 3 * dim + 1, 3 * dim + 2  # grid_f slots
+    walled = sum(1 << k for k, mode in enumerate(modes) if mode == 2)
+    wall_lo, wall_hi, open_end = grid_slots(dim)
 
     @numba.njit(inline="always")
-    def minimum_image(r, k, s):
+    def near_wall(i, k, s):
+        """0, or the wall of axis k within a support of particle i: 1 lower, 2 upper (a
+        walled axis is at least two supports long, so never both)."""
+        reach = SUPPORT * s.h[i]
+        if s.pos[k, i] - s.grid_f[wall_lo + k] < reach:
+            return 1
+        if s.grid_f[wall_hi + k] - s.pos[k, i] < reach:
+            return 2
+        return 0
+
+    @numba.njit(inline="always")
+    def axis_separation(i, j, k, s, mirror):
+        """x_i - x_j along axis k: the periodic minimum image, or to j's mirror image."""
+        side = (mirror >> (2 * k)) & 3
+        if side == 1:
+            return s.pos[k, i] - (2.0 * s.grid_f[wall_lo + k] - s.pos[k, j])
+        if side == 2:
+            return s.pos[k, i] - (2.0 * s.grid_f[wall_hi + k] - s.pos[k, j])
+        r = s.pos[k, i] - s.pos[k, j]
         if (wrap >> k) & 1:
             period = s.grid_f[2 * dim + k]
             return r - period * math.floor(r / period + 0.5)
@@ -39,46 +70,41 @@ def make_boundary(dim, modes):
 
     @numba.njit(inline="always")
     def separation(i, j, s, mirror):
-        """x_i - x_j along each axis (as a 3-tuple; unused axes 0), with the periodic
-        minimum image, or with j's mirror image across wall `mirror` (1 lo, 2 hi)."""
-        r0 = minimum_image(s.pos[0, i] - s.pos[0, j], 0, s)
-        if mirror == 1:
-            r0 = s.pos[0, i] - (2.0 * s.grid_f[wall_lo] - s.pos[0, j])
-        elif mirror == 2:
-            r0 = s.pos[0, i] - (2.0 * s.grid_f[wall_hi] - s.pos[0, j])
-        r1 = minimum_image(s.pos[1, i] - s.pos[1, j], 1, s) if dim > 1 else 0.0
-        r2 = minimum_image(s.pos[2, i] - s.pos[2, j], 2, s) if dim > 2 else 0.0
+        """x_i - x_j along each axis (as a 3-tuple; unused axes 0) to j or its image."""
+        r0 = axis_separation(i, j, 0, s, mirror)
+        r1 = axis_separation(i, j, 1, s, mirror) if dim > 1 else 0.0
+        r2 = axis_separation(i, j, 2, s, mirror) if dim > 2 else 0.0
         return r0, r1, r2
 
     @numba.njit(inline="always")
-    def image_vel0(j, s, mirror):
-        """Axis-0 velocity of j's image: reversed in a wall's mirror."""
-        return -s.vel[0, j] if mirror != 0 else s.vel[0, j]
+    def image_vel(j, k, s, mirror):
+        """Axis-k velocity of j's image: reversed in a mirror across that axis's wall."""
+        return -s.vel[k, j] if (mirror >> (2 * k)) & 3 else s.vel[k, j]
 
     @numba.njit(inline="always")
     def images(i, s):
-        """How many wall images to visit for particle i: 1 (none) or more."""
-        if not walls:
-            return 1
-        reach = SUPPORT * s.h[i]
+        """How many images to visit for particle i: itself, and twice as many for each
+        wall within its support."""
         n = 1
-        if s.pos[0, i] - s.grid_f[wall_lo] < reach:
-            n = 2
-        if s.grid_f[wall_hi] - s.pos[0, i] < reach:
-            n = 3
+        for k in range(dim):
+            if (walled >> k) & 1 and near_wall(i, k, s):
+                n *= 2
         return n
 
     @numba.njit(inline="always")
     def image_kind(i, s, img):
-        """Mirror code of image number img for particle i (0: the particle itself, -1: none)."""
-        if img == 0 or not walls:
-            return 0
-        reach = SUPPORT * s.h[i]
-        if img == 1 and s.pos[0, i] - s.grid_f[wall_lo] < reach:
-            return 1
-        if img == 2 and s.grid_f[wall_hi] - s.pos[0, i] < reach:
-            return 2
-        return -1
+        """Mirror code of image number img for particle i (0: the particle itself): bit b
+        of img mirrors across the b-th wall near i."""
+        mirror = 0
+        b = 0
+        for k in range(dim):
+            if (walled >> k) & 1:
+                side = near_wall(i, k, s)
+                if side:
+                    if (img >> b) & 1:
+                        mirror |= side << (2 * k)
+                    b += 1
+        return mirror
 
     @numba.njit(inline="always")
     def after_drift(i, s):
@@ -95,5 +121,5 @@ def make_boundary(dim, modes):
         if s.grid_f[open_end] != 0.0 and not lo <= s.pos[0, i] <= hi:
             s.kind[i] = FROZEN
 
-    return SimpleNamespace(separation=separation, image_vel0=image_vel0, images=images, image_kind=image_kind,
+    return SimpleNamespace(separation=separation, image_vel=image_vel, images=images, image_kind=image_kind,
                            after_drift=after_drift)

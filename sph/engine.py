@@ -47,7 +47,7 @@ class SimulationError(RuntimeError):
 class Scene:
     """Particles (pos, vel: (dim, N); rho, e, m, h: (N,); frozen: bool (N,)) and the
     method. `domain` bounds the box along axis 0 (walls, period), `boundary` is axis 0's;
-    `box` bounds axes 1.. and `transverse` gives their boundaries (free or periodic)."""
+    `box` bounds axes 1.. and `transverse` gives their boundaries (free, periodic, walls)."""
 
     pos: np.ndarray
     vel: np.ndarray
@@ -133,9 +133,10 @@ class Scene:
                 bad(f"transverse[{k - 1}]", mode, f"axis {k} must be one of {', '.join(TRANSVERSE)}")
             if not lo < hi:
                 bad(f"box[{k - 1}]", (lo, hi), "must be (lo, hi) with lo < hi")
-            if mode == "periodic" and not np.all((self.pos[k] >= lo) & (self.pos[k] < hi)):
+            inside = (self.pos[k] >= lo) & ((self.pos[k] < hi) if mode == "periodic" else (self.pos[k] <= hi))
+            if mode != "free" and not np.all(inside):
                 bad(f"pos[{k}]", (float(self.pos[k].min()), float(self.pos[k].max())),
-                    f"a periodic axis's particles must lie in [{lo}, {hi})")
+                    f"a {mode} axis's particles must lie in [{lo}, {hi}{')' if mode == 'periodic' else ']'}")
         unknown = [t for t in self.terms if t not in TERMS]
         if unknown:
             bad("terms", unknown[0], f"unknown term; known: {', '.join(TERMS)}")
@@ -194,13 +195,18 @@ def _grid(scene):
         period[k] = bounds[k][1] - bounds[k][0]
         # a search must not wrap onto itself: the 2 reach + 1 cells it visits must differ
         # (in 1D, where a search is one run, three supports)
+        name = "domain" if k == 0 else f"box[{k - 1}]"
         if mode == "periodic" and ncell[k] < (3 * reach if dim == 1 else 2 * reach + 1):
-            name = "domain" if k == 0 else f"box[{k - 1}]"
             raise SceneError(f"{name} = {list(bounds[k])}: a periodic axis needs >= 3 kernel supports "
                              f"({3 * support:.4g})")
+        # a particle sees the images across one wall of an axis, never both
+        if mode == "walls" and period[k] < 2 * support:
+            raise SceneError(f"{name} = {list(bounds[k])}: a walled axis needs >= 2 kernel supports "
+                             f"({2 * support:.4g})")
     stride = np.cumprod(np.concatenate([[1], ncell[:-1]])).astype(np.int64)
     open_ends = 1.0 if scene.boundary == "open" else 0.0
-    grid_f = np.concatenate([lo, inv, period, [scene.domain[0], scene.domain[1], open_ends]])
+    walls = np.array(bounds, dtype=float).T
+    grid_f = np.concatenate([lo, inv, period, walls[0], walls[1], [open_ends]])
     return grid_f, np.concatenate([ncell, stride]), int(np.prod(ncell))
 
 

@@ -2,7 +2,7 @@
 search for its neighbours visits.
 
 Particles are sorted by cell before each density pass, so a cell's particles are
-contiguous. `grid_f` holds [lo_0.., inv_cell_0.., period_0.., wall_lo, wall_hi, open];
+contiguous. `grid_f` holds [lo_0.., inv_cell_0.., period_0.., wall_lo_0.., wall_hi_0.., open];
 `grid_i` holds [ncell_0.., stride_0..]. The grid has `reach` cells to a kernel support."""
 import math
 from types import SimpleNamespace

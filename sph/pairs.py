@@ -29,8 +29,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
     pressure_energy = "pressure-energy" in terms
     visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
     segments, segment = search.segments, search.segment
-    images, image_kind, separation, image_vel0 = (boundary.images, boundary.image_kind, boundary.separation,
-                                                  boundary.image_vel0)
+    images, image_kind, separation, image_vel = (boundary.images, boundary.image_kind, boundary.separation,
+                                                 boundary.image_vel)
 
     @numba.njit(inline="always")
     def density_sums(i, hi, lane, lanes, s):
@@ -47,8 +47,6 @@ def make_pairs(dim, kernel, terms, search, boundary):
         seen = 0
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
-            if mirror < 0:
-                continue
             for o in range(segments):
                 start, count = segment(i, o, s)
                 j = start + (lane - seen) % lanes
@@ -98,8 +96,6 @@ def make_pairs(dim, kernel, terms, search, boundary):
         seen = 0
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
-            if mirror < 0:
-                continue
             for o in range(segments):
                 start, count = segment(i, o, s)
                 j = start + (lane - seen) % lanes
@@ -132,9 +128,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         f = 0.5 * (fi + fj)
                     else:
                         f = dwdr(r, r * inv_rh) * inv_r  # grad_i W = f * (x_i - x_j)
-                    v0 = vel[0, i] - image_vel0(u, s, mirror)
-                    v1 = vel[1, i] - vel[1, u] if dim > 1 else 0.0
-                    v2 = vel[2, i] - vel[2, u] if dim > 2 else 0.0
+                    v0 = vel[0, i] - image_vel(u, 0, s, mirror)
+                    v1 = vel[1, i] - image_vel(u, 1, s, mirror) if dim > 1 else 0.0
+                    v2 = vel[2, i] - image_vel(u, 2, s, mirror) if dim > 2 else 0.0
                     vr = v0 * r0 + v1 * r1 + v2 * r2
                     if switch:  # beta scales with alpha, as Morris & Monaghan take it
                         aij = 0.5 * (ai + s.alpha[u])

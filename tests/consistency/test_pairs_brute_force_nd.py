@@ -5,6 +5,7 @@ wraps round the corners too) and for walls on axis 0.
 The brute force is numpy over every pair and every image, written apart from the engine.
 Tolerances as in 1D: density and accelerations to 1e-12 relative (the sums differ only in
 order), energy rates to 1e-12 of their scale."""
+import itertools
 import math
 
 import numpy as np
@@ -26,8 +27,9 @@ def dcubic(q, d):
 
 def images(scene):
     """(separations (d, n, n), velocities of j as seen by i (d, n, n), mask) of every image
-    a pair interacts through: the minimum image on periodic axes, and j's mirror in a wall
-    on axis 0 (its normal velocity reversed) for the particles within a support of it."""
+    a pair interacts through: the minimum image on periodic axes, and for the particles
+    within a support of walls j's mirror across each of them and, near a corner, across
+    several (each mirrored axis's velocity reversed)."""
     pos, vel, h = scene.pos, scene.vel, scene.h
     d, n = pos.shape
     bounds = [scene.domain] + list(scene.box)
@@ -37,15 +39,18 @@ def images(scene):
             period = bounds[k][1] - bounds[k][0]
             sep[k] -= period * np.floor(sep[k] / period + 0.5)
     vj = np.broadcast_to(vel[:, None, :], sep.shape)
-    out = [(sep, vj, np.ones((n, n), bool))]
-    if scene.boundary == "walls":
-        for wall in scene.domain:
-            mirror = sep.copy()
-            mirror[0] = pos[0][:, None] - (2 * wall - pos[0][None, :])
-            vm = np.array(vj)
-            vm[0] = -vm[0]
-            near = np.abs(pos[0] - wall) < 2 * h
-            out.append((mirror, vm, np.broadcast_to(near[:, None], (n, n))))
+    walled = [k for k, mode in enumerate(scene.boundaries) if mode == "walls"]
+    out = []
+    # each walled axis: no mirror, the lower wall's or the upper wall's
+    for sides in itertools.product((None, 0, 1), repeat=len(walled)):
+        mirror, vm, mask = sep.copy(), np.array(vj), np.ones(n, bool)
+        for k, side in zip(walled, sides):
+            if side is not None:
+                wall = bounds[k][side]
+                mirror[k] = pos[k][:, None] - (2 * wall - pos[k][None, :])
+                vm[k] = -vm[k]
+                mask &= np.abs(pos[k] - wall) < 2 * h
+        out.append((mirror, vm, np.broadcast_to(mask[:, None], (n, n))))
     return out
 
 
@@ -79,12 +84,15 @@ def brute_force(scene):
 
 # each mix of modes compiles the engine anew (15 to 40 s on the CI machine): CI runs a 2D
 # box periodic in y (sod-2d's mix, compiled once for both) and a 3D box with walls in x
-# and the corners of periodic y and z
+# and y, whose corners meet the periodic z
 SLOW = pytest.mark.slow
-CASES = [(2, ("free", "periodic")), (3, ("walls", "periodic", "periodic")),
+CASES = [(2, ("free", "periodic")), (3, ("walls", "walls", "periodic")),
          pytest.param(2, ("periodic", "periodic"), marks=SLOW), pytest.param(2, ("walls", "periodic"), marks=SLOW),
          pytest.param(2, ("free", "free"), marks=SLOW), pytest.param(2, ("periodic", "free"), marks=SLOW),
+         pytest.param(2, ("walls", "walls"), marks=SLOW), pytest.param(2, ("free", "walls"), marks=SLOW),
          pytest.param(3, ("walls", "free", "periodic"), marks=SLOW),
+         pytest.param(3, ("walls", "periodic", "periodic"), marks=SLOW),
+         pytest.param(3, ("walls", "walls", "walls"), marks=SLOW),
          pytest.param(3, ("periodic", "periodic", "periodic"), marks=SLOW)]
 
 
