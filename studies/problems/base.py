@@ -124,30 +124,32 @@ class Problem:
         pos = np.atleast_2d(pos)
         return np.sqrt(np.sum(pos * pos, axis=0)) if self.radial else pos[0]
 
+    def direction(self, pos):
+        """The unit vectors (dim, N) along which a radial problem's v is taken, at
+        positions (dim, N): outward from the origin (zero there)."""
+        r = np.sqrt(np.sum(pos * pos, axis=0))
+        return np.divide(pos, r, out=np.zeros_like(pos), where=r > 0)
+
     def velocity(self, pos, v):
-        """Velocity vectors (dim, N) of a state whose velocity along the coordinate is v."""
+        """Velocity vectors (dim, N) of a state whose velocity along the coordinate (a
+        radial problem: along `direction`) is v."""
         pos = np.atleast_2d(pos)
         if not self.radial:
             return np.vstack([v[None, :], np.zeros((pos.shape[0] - 1, pos.shape[1]))])
-        return v * _outward(pos)
+        return v * self.direction(pos)
 
     def profile(self, solution):
         """(coordinate, {rho, v, p, e}) of a Solution, v along the coordinate: a particle
-        run in 2D or 3D of a radial problem gives its distances and radial velocities."""
+        run in 2D or 3D of a radial problem gives its distances and its velocities along
+        `direction`."""
         fields = {q: solution[q].values for q in FIELDS}
         if not (self.radial and "y" in solution):
             return solution["x"].values, fields
         axes = [a for a in "xyz" if a in solution]
         pos = np.array([solution[a].values for a in axes])
         vel = np.array([solution["v"].values] + [solution[f"v{a}"].values for a in axes[1:]])
-        fields["v"] = np.sum(vel * _outward(pos), axis=0)
+        fields["v"] = np.sum(vel * self.direction(pos), axis=0)
         return self.coordinate(pos), fields
-
-
-def _outward(pos):
-    """Unit vectors from the origin to positions (dim, N); zero at the origin."""
-    r = np.sqrt(np.sum(pos * pos, axis=0))
-    return np.divide(pos, r, out=np.zeros_like(pos), where=r > 0)
 
 
 def primitive_dict(rho, v, p, gamma):

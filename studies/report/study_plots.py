@@ -58,7 +58,8 @@ def convergence(ds, path, metric="L1_rho"):
         text = f"{label}: order {order:.2f} ± {se:.2f}" if np.isfinite(order) else label
         ax.loglog(res, err, "o-", color=plots.COLOURS[k % len(plots.COLOURS)], label=text, ms=4)
     _slopes(ax, res, ds[metric].values)
-    ax.set_xlabel("resolution (particles or cells)")
+    per_axis = problems.load(ds.attrs["problem"]).dim > 1
+    ax.set_xlabel(f"resolution (particles{' per axis' if per_axis else ' or cells'})")
     ax.set_ylabel(f"{metric.replace('_', '(')}) on [{ds.attrs['window'][0]:g}, {ds.attrs['window'][1]:g}]")
     ax.set_title(f"{ds.attrs['study']}: convergence ({ds.attrs['problem']})")
     ax.grid(True, which="both", alpha=0.3)
@@ -144,9 +145,9 @@ def plot_all(dataset_path, out_dir=None):
         ds = ds.load()
     out = Path(out_dir or dataset_path.parent)
     stem = dataset_path.stem
+    metric = ds.attrs.get("metric", "L1_rho")
     paths = [profiles(ds, out / f"{stem}_profiles.png")]
     if ds.sizes["resolution"] > 1:
-        paths += [convergence(ds, out / f"{stem}_convergence.png"), pareto(ds, out / f"{stem}_pareto.png")]
-    else:
-        paths.append(pareto(ds, out / f"{stem}_pareto.png"))
+        paths.append(convergence(ds, out / f"{stem}_convergence.png", metric))
+    paths.append(pareto(ds, out / f"{stem}_pareto.png", metric))
     return paths

@@ -236,7 +236,7 @@ def assemble(study, keys, store, backend):
 def _provenance(study, backend, devices):
     from studies.io.describe import provenance
     return {"study": study.name, "study_file": study.source, "problem": study.problem.name,
-            "window": list(study.window), **provenance(), "backend": backend,
+            "window": list(study.window), "metric": study.metric, **provenance(), "backend": backend,
             "devices": "; ".join(sorted(devices)) or "cpu", "description": study.description}
 
 
@@ -245,7 +245,9 @@ def summary(ds):
     row's solver (density for a mesh solver) shows "-"; the dataset's n/a points along it
     are not shown."""
     dims = [d for d in ds.status.dims]
-    lines = [" ".join(f"{d:>11s}" for d in dims) + f" {'status':>7s} {'L1 rho':>10s} {'wall s':>9s} {'steps':>6s}"]
+    metric = ds.attrs.get("metric", "L1_rho")
+    lines = [" ".join(f"{d:>11s}" for d in dims) + f" {'status':>7s} {metric.replace('_', ' '):>10s} {'wall s':>9s} "
+             f"{'steps':>6s}"]
     first = {d: ds[d].values[0] for d in dims}
     for index in np.ndindex(*ds.status.shape):
         row = ds.isel({d: i for d, i in zip(dims, index)})
@@ -254,7 +256,7 @@ def summary(ds):
         solver = str(row["solver"].values)  # every study sweeps solver (study.parse requires it)
         cells = tuple(str(row[d].values) if S.applies(d, solver) else "-" for d in dims)
         values = " ".join(f"{c:>11s}" for c in cells)
-        l1 = float(row["L1_rho"]) if "L1_rho" in ds else math.nan
+        l1 = float(row[metric]) if metric in ds else math.nan
         lines.append(f"{values} {str(row.status.values):>7s} {l1:10.3e} {float(row.wall_s):9.4f} "
                      f"{int(np.nan_to_num(row.steps.values)):6d}")
     return "\n".join(lines)

@@ -19,7 +19,8 @@ SOLVERS = ("sph", "exact", "godunov", "muscl", "pde")
 MESH_KEYS = {"flux": ("godunov", "muscl"), "limiter": ("muscl",), "cfl": ("godunov", "muscl", "pde")}
 SPH_KEYS = tuple(k for k in scenes.DEFAULTS if k not in ("n", "terms")) + ("density", "backend")
 NORMS = ("L1", "L2", "Linf")
-_TOP = {"description", "problem", "window", "norms", "repeats", "sweep", "sph", "mesh"}
+_TOP = {"description", "problem", "window", "norms", "metric", "repeats", "sweep", "sph", "mesh", "variants"}
+METRICS = tuple(f"{norm}_{q}" for norm in NORMS for q in ("rho", "v", "p", "e"))
 
 
 @dataclass(frozen=True)
@@ -28,12 +29,14 @@ class Study:
     problem: object
     axes: dict           # axis name -> list of values, in sweep order
     sph: dict            # base scene: {"scene": name or file} and scene keys to override
+    variants: dict       # named SPH variants the `variant` axis picks: scene keys (terms too)
     mesh: dict           # base mesh method: flux, limiter, cfl
     window: tuple
     norms: tuple
     repeats: int
     description: str = ""
     source: str = ""
+    metric: str = "L1_rho"  # what the figures plot
 
 
 def _axis_values(key, values):
@@ -72,9 +75,10 @@ def parse(data, name="<study>", source=""):
         raise InputError("sweep: missing or empty; give at least solver and resolution")
     axes = {}
     for key, values in sweep.items():
-        if key not in ("solver", "resolution") + SPH_KEYS + tuple(MESH_KEYS):
+        if key not in ("solver", "resolution", "variant") + SPH_KEYS + tuple(MESH_KEYS):
             raise InputError(f"sweep.{key}: unknown axis")
         axes[key] = _axis_values(key, values)
+    variants = _variants(data.get("variants", {}), axes.get("variant"))
     for required in ("solver", "resolution"):
         if required not in axes:
             raise InputError(f"sweep.{required}: missing")
@@ -101,12 +105,34 @@ def parse(data, name="<study>", source=""):
         raise InputError(f"mesh.flux = {mesh['flux']!r}: must be one of {', '.join(finite_volume.FLUXES)}")
     if mesh["limiter"] not in finite_volume.LIMITERS:
         raise InputError(f"mesh.limiter = {mesh['limiter']!r}: must be one of {', '.join(finite_volume.LIMITERS)}")
-    study = Study(name=name, problem=problem, axes=axes, sph=sph, mesh=mesh,
+    metric = data.get("metric", "L1_rho")
+    if metric not in METRICS:
+        raise InputError(f"metric = {metric!r}: must be one of {', '.join(METRICS)}")
+    study = Study(name=name, problem=problem, axes=axes, sph=sph, variants=variants, mesh=mesh,
                   window=(float(window[0]), float(window[1])), norms=norms, repeats=repeats,
-                  description=str(data.get("description", "")), source=source)
+                  description=str(data.get("description", "")), source=source, metric=metric)
     for case in cases(study):  # every case's method must validate before anything runs
         method_of(study, case)
     return study
+
+
+def _variants(tables, names):
+    """The named variants a `variant` axis picks, each a table of scene keys."""
+    if not isinstance(tables, dict):
+        raise InputError("variants: must be a table of named SPH variants")
+    for vname, over in tables.items():
+        if not isinstance(over, dict):
+            raise InputError(f"variants.{vname}: must be a table of scene keys")
+        unknown = set(over) - (set(scenes.DEFAULTS) - {"n"})
+        if unknown:
+            raise InputError(f"variants.{vname}.{sorted(unknown)[0]}: unknown scene key")
+    for vname in names or []:
+        if vname not in tables:
+            raise InputError(f"sweep.variant = {vname!r}: no [variants.{vname}] table"
+                             f"{' (defined: ' + ', '.join(tables) + ')' if tables else ''}")
+    if tables and names is None:
+        raise InputError(f"variants: {', '.join(tables)} defined, but no sweep.variant axis picks them")
+    return {k: dict(v) for k, v in tables.items()}
 
 
 def load(path):
@@ -149,6 +175,7 @@ def method_of(study, case, backend="auto"):
     solver = case["solver"]
     if solver == "sph":
         over = {k: v for k, v in study.sph.items() if k != "scene"}
+        over.update(study.variants.get(case.get("variant"), {}))
         over.update({k: v for k, v in case.items() if k in scenes.DEFAULTS and k not in ("n", "terms")})
         over["n"] = case["resolution"]
         _, method = scenes.method_for(study.sph.get("scene", study.problem.name), over)
