@@ -8,7 +8,7 @@ from studies.io.atomic import check_writable
 from studies.io.errors import InputError
 
 # the arguments that name something the command writes
-OUTPUTS = ("out", "plot", "animate")
+OUTPUTS = ("out", "plot", "animate", "map")
 
 
 def _output_args(parser):

@@ -48,6 +48,9 @@ def report_solution(sol, problem, args, label):
         path = plots.profiles({label: plots.solution_profile(sol, problem)}, problem, sol.attrs["t"],
                               problem.window, args.plot)
         print(f"wrote {path}")
+    if getattr(args, "map", None):
+        from studies.report import maps
+        print(f"wrote {maps.field_map(sol, problem, args.map)}")
     if args.out:
         from studies.io.solution import write_netcdf
         print(f"wrote {write_netcdf(sol, args.out)}")

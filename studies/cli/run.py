@@ -19,6 +19,8 @@ def add_parser(sub, output_args, report):
                      help="write K snapshots as an XDMF time series next to --out")
     run.add_argument("--animate", metavar="GIF",
                      help="animate summation and continuity density side by side against the exact solution")
+    run.add_argument("--map", metavar="PNG",
+                     help="draw a 2D or 3D run's fields over the plane and their error against the exact solution")
     output_args(run)
     run.set_defaults(func=lambda args: _run(args, report))
 
@@ -32,6 +34,8 @@ def _run(args, report):
     problem, method = scenes.method_for(args.scene, overrides)
     if args.density:
         method = scenes.with_density(method, args.density)
+    if args.map and problem.dim == 1:
+        raise InputError(f"--map: a field map needs a 2D or 3D problem; {problem.name} has dim = 1")
     if args.animate:
         from studies.report import animate
         animate.side_by_side(problem, method, args.backend, args.animate)

@@ -124,6 +124,11 @@ class Problem:
         pos = np.atleast_2d(pos)
         return np.sqrt(np.sum(pos * pos, axis=0)) if self.radial else pos[0]
 
+    @property
+    def velocity_label(self):
+        """What v is, for a figure's axis."""
+        return "radial velocity" if self.radial and self.dim > 1 else "velocity"
+
     def direction(self, pos):
         """The unit vectors (dim, N) along which a radial problem's v is taken, at
         positions (dim, N): outward from the origin (zero there)."""

@@ -45,6 +45,8 @@ class Vortex(Problem):
     def reference(self):
         return "gresho-steady"
 
+    velocity_label = "azimuthal velocity"
+
     def direction(self, pos):
         """v_phi's unit vectors, counter-clockwise about the origin; zero there."""
         r = np.sqrt(np.sum(pos * pos, axis=0))

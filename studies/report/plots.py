@@ -14,6 +14,11 @@ COLOURS = ("C0", "C1", "C2", "C4", "C5", "C6", "C7", "C8", "C9")
 MARKERS = ("o", "x", "+", "^", "s", "v", "D", "1", "2")
 
 
+def label_of(q, problem):
+    """A field's name on a figure: v as the problem's reference takes it."""
+    return problem.velocity_label if q == "v" else LABELS[q]
+
+
 def solution_profile(sol, problem):
     """(coordinate, fields) of a Solution as the problem's reference sees it (distances and
     radial velocities for a radial problem in 2D or 3D)."""
@@ -21,9 +26,11 @@ def solution_profile(sol, problem):
 
 
 def _range(shown, exact):
-    """The runs' range, widened to the exact solution's by at most one span of the runs
-    on either side: an exact solution that diverges (Sedov's e at the blast centre) must
-    not flatten the runs into a line."""
+    """The runs' range and the exact solution's together where that is at most five
+    times the runs' span (a run far off a bounded exact profile, as a vortex that lost
+    its speed, shows how far); otherwise the runs' range widened by one span a side: an
+    exact solution that diverges (Sedov's e at the blast centre) must not flatten the
+    runs into a line."""
     shown = [a for a in shown if a.size]
     if not shown:
         return float(np.nanmin(exact)), float(np.nanmax(exact))
@@ -31,6 +38,9 @@ def _range(shown, exact):
     bottom = min(float(np.nanmin(a)) for a in shown)
     span = (top - bottom) or abs(top) or 1.0
     finite = exact[np.isfinite(exact)]
+    low, high = min(bottom, float(finite.min())), max(top, float(finite.max()))
+    if high - low <= 5.0 * span:
+        return low, high
     return (min(bottom, max(float(finite.min()), bottom - span)),
             max(top, min(float(finite.max()), top + span)))
 
@@ -73,7 +83,7 @@ def profiles(runs, problem, t, window, path, title=None):
         pad = 0.06 * (top - bottom) or 0.05 * abs(top) or 0.05
         ax.set_ylim(bottom - pad, top + pad)
         ax.axvspan(*window, color="0.93", zorder=0)
-        ax.set_ylabel(LABELS[q])
+        ax.set_ylabel(label_of(q, problem))
         ax.set_xlim(lo, hi)
     for ax in axes[1]:
         ax.set_xlabel("distance from the centre" if problem.radial else "x")

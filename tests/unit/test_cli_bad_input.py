@@ -23,6 +23,10 @@ CASES = [
     (["run", "sod", "--set", "eta=0"], "eta = 0.0"),
     (["run", "sod", "--set", "lattice=hex"], "lattice = 'hex'"),
     (["run", "sod", "--snapshots", "-1", "--out", "a.nc"], "snapshots = -1"),
+    (["run", "sod", "--map", "m.png"], "--map: a field map needs a 2D or 3D problem; sod has dim = 1"),
+    (["run", "gresho1d.toml"], "dim = 1: a vortex problem is set up in 2D only"),
+    (["run", "gresho-open.toml"], "boundary = 'transmissive': the vortex sits in a periodic box"),
+    (["study", "variant.toml"], "sweep.variant = 'fast': no [variants.fast] table"),
     (["seed", "--backend", "tpu"], "backend = 'tpu'"),
     (["study", "missing.toml"], "study = 'missing.toml': no such file"),
     (["study", "alpha.toml", "--backend", "cpu"], "sweep.alpha = 'big'"),
@@ -51,6 +55,11 @@ def folder(tmp_path, monkeypatch):
     (tmp_path / "dim4.toml").write_text(sod.replace("dim = 2", "dim = 4"))
     (tmp_path / "alpha.toml").write_text('problem = "sod"\n[sweep]\nsolver = ["sph"]\nresolution = [100]\n'
                                          'alpha = ["big"]\n')
+    gresho = (Path(__file__).resolve().parents[2] / "studies" / "problems" / "gresho.toml").read_text()
+    (tmp_path / "gresho1d.toml").write_text(gresho.replace("dim = 2", "dim = 1"))
+    (tmp_path / "gresho-open.toml").write_text(gresho.replace('"periodic"', '"transmissive"'))
+    (tmp_path / "variant.toml").write_text('problem = "sod"\n[sweep]\nsolver = ["sph"]\nresolution = [100]\n'
+                                           'variant = ["fast"]\n')
     monkeypatch.chdir(tmp_path)
     return tmp_path
 
