@@ -4,18 +4,18 @@ coordinate the problem's reference depends on: x, or the distance from the centr
 radial shell) for a radial problem in 2D or 3D, where v is the radial velocity."""
 import numpy as np
 
-from studies.io.solution import FIELDS, volumes
+from studies.io.solution import FIELDS, positions, volumes
 
 
 def errors(solution, problem, window=None):
     """{'L1': {...}, 'L2': {...}, 'Linf': {...}} of rho, v, p, e against the exact
     solution at the solution's time, over `window` (default: the problem's)."""
     lo, hi = window or problem.window
-    x, fields = problem.profile(solution)  # x: the distance from the centre for a radial problem
+    x, fields = problem.profile(solution, cut=False)  # x: the distance from the centre for a radial problem
     inside = (x >= lo) & (x <= hi)
     if not inside.any():
         raise ValueError(f"window = [{lo}, {hi}]: contains no points of the solution")
-    exact = problem.exact(x[inside], solution.attrs["t"])
+    exact = problem.exact_at(positions(solution)[:, inside], solution.attrs["t"])
     vol = volumes(solution)[inside]
     out = {"L1": {}, "L2": {}, "Linf": {}}
     for q in FIELDS:

@@ -22,6 +22,11 @@ def make_solution(x, fields, *, t, solver, method, wall_s, steps, **attrs):
     return xr.Dataset(data, coords={"x": np.asarray(x, dtype=np.float64)[order]}, attrs=meta)
 
 
+def positions(solution):
+    """The points' positions (dim, N): x, and y, z where the solution has them."""
+    return np.array([solution[a].values for a in "xyz" if a in solution])
+
+
 def volumes(solution):
     """V_i of the norm: m / rho for particles, the cell width for cells."""
     if "m" in solution:

@@ -14,10 +14,11 @@ from studies.problems.implosion import Implosion
 from studies.problems.piecewise import Piecewise
 from studies.problems.riemann import Riemann
 from studies.problems.sedov import Sedov
+from studies.problems.square import Square
 from studies.problems.vortex import Vortex
 
 CATALOG = Path(__file__).parent
-KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex)}
+KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square)}
 
 
 def parse(data, name="<problem>"):

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.io.solution import FIELDS
+from studies.io.solution import FIELDS, positions
 
 BOUNDARIES = ("transmissive", "reflective", "periodic")
 COMMON = {"name", "description", "kind", "gamma", "domain", "t_end", "window", "boundary", "source", "dim"}
@@ -104,9 +104,19 @@ class Problem:
         raise NotImplementedError
 
     def exact(self, x, t):
-        """The reference rho, v, p, e at positions x and time t, as a dict of arrays."""
+        """The reference rho, v, p, e at coordinates x (`coordinate`) and time t, as a
+        dict of arrays."""
         rho, v, p = self.initial(x)
         return primitive_dict(rho, v, p, self.gamma)
+
+    def initial_at(self, pos):
+        """Primitive (rho, v, p) at positions (dim, N), v along the coordinate; a problem
+        whose state depends on more than its coordinate overrides it."""
+        return self.initial(self.coordinate(pos))
+
+    def exact_at(self, pos, t):
+        """The reference at positions (dim, N), as `exact` gives it at coordinates."""
+        return self.exact(self.coordinate(pos), t)
 
     def lattice(self, method):
         """The particles (a Lattice) for an SPH method dict."""
@@ -143,18 +153,25 @@ class Problem:
             return np.vstack([v[None, :], np.zeros((pos.shape[0] - 1, pos.shape[1]))])
         return v * self.direction(pos)
 
-    def profile(self, solution):
+    def profile(self, solution, cut=True):
         """(coordinate, {rho, v, p, e}) of a Solution, v along the coordinate: a particle
         run in 2D or 3D of a radial problem gives its distances and its velocities along
-        `direction`."""
+        `direction`. With `cut`, only the points a profile figure shows (`in_cut`)."""
         fields = {q: solution[q].values for q in FIELDS}
-        if not (self.radial and "y" in solution):
-            return solution["x"].values, fields
-        axes = [a for a in "xyz" if a in solution]
-        pos = np.array([solution[a].values for a in axes])
-        vel = np.array([solution["v"].values] + [solution[f"v{a}"].values for a in axes[1:]])
-        fields["v"] = np.sum(vel * self.direction(pos), axis=0)
-        return self.coordinate(pos), fields
+        pos = positions(solution)
+        if self.radial and "y" in solution:
+            vel = np.array([solution["v"].values] + [solution[f"v{a}"].values for a in "yz"[:pos.shape[0] - 1]])
+            fields["v"] = np.sum(vel * self.direction(pos), axis=0)
+        coordinate = self.coordinate(pos)
+        if not cut:
+            return coordinate, fields
+        keep = self.in_cut(solution)
+        return coordinate[keep], {q: a[keep] for q, a in fields.items()}
+
+    def in_cut(self, solution):
+        """Which points a profile against `exact` along the coordinate shows: all, unless
+        the reference varies across the coordinate too."""
+        return np.ones(solution.sizes["x"], bool)
 
 
 def primitive_dict(rho, v, p, gamma):

@@ -5,13 +5,13 @@ pressure blip round a dense square). v is the velocity the problem's reference g
 along x for a planar problem, along `Problem.direction` for a radial one."""
 import numpy as np
 
-from studies.io.solution import FIELDS, volumes
+from studies.io.solution import FIELDS, positions, volumes
 from studies.report import plots
 
 
 def field_map(sol, problem, path, title=None):
-    r, fields = problem.profile(sol)
-    exact = problem.exact(r, sol.attrs["t"])
+    _, fields = problem.profile(sol, cut=False)
+    exact = problem.exact_at(positions(sol), sol.attrs["t"])
     x, y = sol["x"].values, sol["y"].values
     keep = np.ones(x.size, bool)
     if "z" in sol:

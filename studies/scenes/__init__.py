@@ -142,7 +142,7 @@ def build(problem, method, name=None):
     lat = problem.lattice(method)
     pos = lat.x[None, :] if lat.transverse is None else np.vstack([lat.x[None, :], lat.transverse])
     x = problem.coordinate(pos)
-    rho, v, p = problem.initial(x)
+    rho, v, p = problem.initial_at(pos)
     e = problem.particle_energy(x, p / ((problem.gamma - 1.0) * rho), lat, method)
     if "adaptive-h" in method["terms"]:  # a first guess; the engine solves h with rho
         h = method["eta"] * lat.spacing
