@@ -2,10 +2,11 @@
 and the time loop's speed on each. Prints a table, writes JSON to the folder given
 (default: .). Per-kernel speed is `sph-verify bench --backend cuda`.
 
-    PYTHONPATH=. python3 -m probes.gpu_check OUTDIR [--seed-only] [--scenes]
+    PYTHONPATH=. python3 -m probes.gpu_check OUTDIR [--seed-only] [--scenes | --scenes-only]
 
 --scenes adds every scene under studies/scenes (each one's own terms: adaptive h, the
-switch, conductivity, pressure-energy) and sod-2d and sod-3d, CUDA against the CPU.
+switch, conductivity, pressure-energy) and sod-2d, sod-3d and gresho, CUDA against the
+CPU, 2D and 3D first; --scenes-only runs those without the seed.
 Without --seed-only the batched sweep and speed against error follow, so one call runs
 the whole check.
 """
@@ -45,14 +46,18 @@ def _field_diffs(a, b):
 # the 2D and 3D scenes and problems at sizes whose CPU run takes seconds (sod-3d at 80
 # along x: 10^4 particles, some 900 neighbours each on its dense side)
 SMALLER = {"sod-2d": {"n": 200}, "sod-3d": {"n": 80}, "sedov-2d": {"n": 32}, "sedov-3d": {"n": 16},
-           "noh-2d": {"n": 50}, "noh-3d": {"n": 20}}
+           "noh-2d": {"n": 50}, "noh-3d": {"n": 20}, "square-pe": {"n": 16}, "gresho": {"n": 32}}
+# catalog problems run with their default method beside the scenes: the planar 2D and 3D
+# tubes and the vortex
+PROBLEMS = ("sod-2d", "sod-3d", "gresho")
 
 
-def compare_scenes():
-    """Every shipped scene and the planar 2D and 3D problems on the CPU and on CUDA (the
-    path the engine picks for each)."""
+def compare_scenes(save):
+    """Every shipped scene and PROBLEMS on the CPU and on CUDA (the path the engine picks
+    for each), 2D and 3D first; `save(rows)` after each, so a run cut short keeps them."""
     rows = {}
-    names = scenes.names() + [p for p in ("sod-2d", "sod-3d") if p not in scenes.names()]
+    names = scenes.names() + [p for p in PROBLEMS if p not in scenes.names()]
+    names.sort(key=lambda name: scenes.method_for(name, SMALLER.get(name, {}))[0].dim == 1)
     for name, over in ((name, SMALLER.get(name, {})) for name in names):
         problem, method = scenes.method_for(name, over)
         scene = scenes.build(problem, method, name)
@@ -60,6 +65,9 @@ def compare_scenes():
         rows[name] = {"steps": {"cpu": cpu["steps"], "cuda": gpu["steps"]},
                       "max_diff_over_field_max": _field_diffs(cpu["state"], gpu["state"]),
                       "device": gpu["device"]}
+        save(rows)
+        print(f"{name}: steps {rows[name]['steps']}, max |cuda - cpu| / max |cpu|:",
+              json.dumps(rows[name]["max_diff_over_field_max"]), flush=True)
     return rows
 
 
@@ -137,7 +145,7 @@ def batched_throughput(cases=32):
 
 if __name__ == "__main__":
     outdir = Path(next((a for a in sys.argv[1:] if not a.startswith("--")), "."))
-    result = {"host": platform.node(), "seed": compare_seed()}
+    result = {"host": platform.node(), "seed": {} if "--scenes-only" in sys.argv else compare_seed()}
     write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
     for density, r in result["seed"].items():
         print(f"sod-seed {density} on {r['device']}: L1(rho) {r['l1_rho_cuda']:.4e}; steps {r['steps']}")
@@ -147,12 +155,10 @@ if __name__ == "__main__":
             print(f"  {path:12s} {r['loop_ran'][path]:6s} time loop median {median * 1e3:9.3f} ms  "
                   f"compile {r['compile_s'][path]:6.2f} s  {worst}")
         print("  max |cuda - cpu| / max |cpu| per field:", json.dumps(r["max_diff_over_field_max"]))
-    if "--scenes" in sys.argv:
-        result["scenes"] = compare_scenes()
-        write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
-        for name, r in result["scenes"].items():
-            print(f"{name}: steps {r['steps']}, max |cuda - cpu| / max |cpu|:", json.dumps(r["max_diff_over_field_max"]))
-    if "--seed-only" in sys.argv:
+    if "--scenes" in sys.argv or "--scenes-only" in sys.argv:
+        result["scenes"] = compare_scenes(lambda rows: write_text(outdir / "gpu_check.json",
+                                                                  json.dumps(dict(result, scenes=rows), indent=1)))
+    if "--seed-only" in sys.argv or "--scenes-only" in sys.argv:
         sys.exit(0)
     result["batched"] = batched_throughput()
     write_text(outdir / "gpu_check.json", json.dumps(result, indent=1))
