@@ -8,9 +8,10 @@
 # (the h5netcdf wheel: pip download --no-deps -d .whl h5netcdf; part 0 needs only .whl and .base):
 #   .next  the candidate, branch warp-sync (it never landed: a fresh clone lacks it, and
 #          part 2's two .next steps fail until it is remade):
-#          rm -rf .next && mkdir .next && git archive warp-sync sph studies | tar -x -C .next
+#          rm -rf .next && mkdir .next && git archive warp-sync sph studies reference | tar -x -C .next
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
-#   .base  main before the one-record step plan (8c46b5b), the same way
+#   .base  main before the one-record step plan (8c46b5b), the same way (each copy needs
+#          reference/ beside sph/ and studies/: git archive REV sph studies reference)
 # The 256-thread grid loop is made here, from this tree.
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
 export PYTHONPATH=/tmp/site:.
@@ -22,7 +23,7 @@ OUT=/tmp/card_batch && rm -rf $OUT && mkdir -p $OUT
 snap() { tar -czf $OUT_BACK/batch.tgz.part -C $OUT . && mv $OUT_BACK/batch.tgz.part $OUT_BACK/batch.tgz; }
 # a copy of this tree with REACH cells to a kernel support (sph/engine.py), at /tmp/reach$1
 reach_copy() {
-  rm -rf /tmp/reach$1 && mkdir /tmp/reach$1 && cp -r sph studies /tmp/reach$1
+  rm -rf /tmp/reach$1 && mkdir /tmp/reach$1 && cp -r sph studies reference /tmp/reach$1
   sed -i -E "s/^REACH = [0-9]+$/REACH = $1/" /tmp/reach$1/sph/engine.py
   grep -c "^REACH = $1$" /tmp/reach$1/sph/engine.py > $OUT/reach$1_patched.txt
 }
@@ -65,7 +66,7 @@ bench_at prev
 # the grid loop with the candidate's warp barriers in the team sums
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 60 python3 -m probes.bench_grid --n --out $OUT/grid_next.nc) > $OUT/grid_next.log 2>&1; snap
 # a 256-thread grid loop (static: 255 registers and no spills, against 64 and 452 B of spill stores)
-rm -rf /tmp/next2 && mkdir /tmp/next2 && cp -r sph studies /tmp/next2
+rm -rf /tmp/next2 && mkdir /tmp/next2 && cp -r sph studies reference /tmp/next2
 sed -i 's/^SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024 /SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 256 /' /tmp/next2/sph/cuda_sort.py
 grep -c "else 256 " /tmp/next2/sph/cuda_sort.py > $OUT/next2_patched.txt
 (cd /tmp/next2 && PYTHONPATH=/tmp/site:. timeout 60 python3 -m probes.bench_grid --n --out $OUT/grid_next2.nc) > $OUT/grid_next2.log 2>&1; snap
