@@ -80,3 +80,34 @@ def test_matrix_figure_explains_its_cells(drawn, tmp_path):
     title = fig.axes[0].title  # not clipped: inside the figure once laid out
     box = title.get_window_extent()
     assert box.x0 >= 0 and box.x1 <= fig.bbox.width
+
+
+def _vortex_run(scale):
+    """The Gresho vortex on a lattice, turning at `scale` times the exact speed."""
+    problem = problems.load("gresho")
+    axis = np.linspace(-0.49, 0.49, 30)
+    pos = np.array([g.ravel() for g in np.meshgrid(axis, axis, indexing="ij")])
+    rho, v, p = problem.initial(problem.coordinate(pos))
+    vel = problem.velocity(pos, scale * v)
+    sol = xr.Dataset({"rho": ("x", rho), "v": ("x", vel[0]), "vy": ("x", vel[1]), "p": ("x", p),
+                      "e": ("x", p / ((problem.gamma - 1) * rho)), "m": ("x", np.full(rho.size, 1.0 / rho.size)),
+                      "y": ("x", pos[1])}, coords={"x": pos[0]}, attrs={"t": 1.0})
+    return sol, problem, v
+
+
+def test_a_field_map_shows_the_field_and_its_error(drawn, tmp_path):
+    from studies.report import maps
+    sol, problem, v = _vortex_run(0.9)
+    maps.field_map(sol, problem, tmp_path / "m.png")
+    panels = [ax for ax in drawn[0].axes if ax.get_title()]
+    titles = [ax.get_title() for ax in panels]
+    assert titles[1] == "azimuthal velocity" and titles[5] == "azimuthal velocity - exact"
+    low, high = panels[5].collections[0].get_clim()
+    assert high == pytest.approx(0.1 * v.max(), rel=1e-9) and low == pytest.approx(-high)
+
+
+def test_a_profile_far_off_a_bounded_exact_solution_shows_it_whole(drawn, tmp_path):
+    sol, problem, _ = _vortex_run(0.3)
+    plots.profiles({"run": plots.solution_profile(sol, problem)}, problem, 1.0, problem.window, tmp_path / "p.png")
+    low, high = drawn[0].axes[1].get_ylim()
+    assert low <= 0.0 and high >= 1.0  # the exact v_phi peaks at 1, the run at 0.3

@@ -50,3 +50,21 @@ def test_initial_state_and_exact_solution_agree_before_the_waves_arrive():
     w = p.initial(x)
     exact = p.exact(x, 0.05)
     assert np.allclose(w[0], exact["rho"]) and np.allclose(w[2], exact["p"])
+
+
+def test_a_study_variant_sets_the_method_keys_it_names():
+    from studies.run import study as S
+    data = {"problem": "gresho", "metric": "L1_v",
+            "sweep": {"solver": ["sph"], "resolution": [16], "variant": ["plain", "c4"]},
+            "variants": {"plain": {"terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"]},
+                         "c4": {"kernel": "wendland-c4", "eta": 2.0,
+                                "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity",
+                                          "viscosity-switch"]}}}
+    study = S.parse(data)
+    methods = {case["variant"]: S.method_of(study, case)[1] for case in S.cases(study)}
+    assert methods["c4"]["kernel"] == "wendland-c4" and methods["c4"]["eta"] == 2.0
+    assert "viscosity-switch" in methods["c4"]["terms"] and methods["plain"]["kernel"] == "cubic"
+    assert S.case_key(study, {"solver": "sph", "resolution": 16, "variant": "plain"}, "v") != \
+        S.case_key(study, {"solver": "sph", "resolution": 16, "variant": "c4"}, "v")
+    with pytest.raises(InputError, match="variants: plain, c4 defined, but no sweep.variant axis"):
+        S.parse(dict(data, sweep={"solver": ["sph"], "resolution": [16]}))
