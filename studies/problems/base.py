@@ -15,7 +15,8 @@ COMMON = {"name", "description", "kind", "gamma", "domain", "t_end", "window", "
 @dataclass(frozen=True)
 class Lattice:
     """A kind's particles for an SPH method: axis-0 positions, each particle's spacing
-    (m / rho)^(1 / dim), frozen (buffer) flags, the particle mass, and the fluid count of
+    (m / rho)^(1 / dim), frozen (buffer) flags, the particle mass (one for all, or one a
+    particle), and the fluid count of
     the full domain (the resolution n refers to it, also where domain = "auto" keeps
     fewer). In 2D and 3D, `transverse` holds the other axes' positions (dim - 1, N), `box`
     their extents, `modes` their boundaries (periodic or free) and `dx` the spacing along

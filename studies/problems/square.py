@@ -14,27 +14,25 @@ import math
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.io.solution import volumes
-from studies.problems.base import Lattice, Problem, no_auto_domain, number, primitive_dict, table
+from studies.problems.advected import Advected
+from studies.problems.base import Lattice, no_auto_domain, number, table
 
 SQUARE_KEYS = frozenset({"rho_in", "rho_out", "p0", "half", "vx", "vy"})
 
 
 @dataclass(frozen=True, kw_only=True)
-class Square(Problem):
+class Square(Advected):
     square: dict  # rho_in, rho_out, p0, half (the square's half side), vx, vy (the bulk velocity)
 
     kind = "square"
     KEYS = frozenset({"square"})
-    DIMS = (2,)
 
     @classmethod
     def from_data(cls, data, common):
         values = table(data, "square", SQUARE_KEYS, "rho_in, rho_out, p0, half, vx, vy")
         values = {k: number(values, k, "square.", positive=k not in ("vx", "vy")) for k in SQUARE_KEYS}
         a, b = common["domain"]
-        if common["boundary"] != "periodic":
-            raise InputError(f"boundary = {common['boundary']!r}: the square sits in a periodic box")
+        cls.check_box(common)
         if not a < -values["half"] < values["half"] < b:
             raise InputError(f"square.half = {values['half']}: the square must lie inside domain = {[a, b]}")
         k = math.sqrt(values["rho_in"] / values["rho_out"])
@@ -47,40 +45,15 @@ class Square(Problem):
     def reference(self):
         return "square-advected"
 
-    def _offset(self, coordinate, t, axis):
-        """Displacement from the square's centre at time t along an axis, wrapped into the box."""
-        a, b = self.domain
-        centre = self.square["vx" if axis == 0 else "vy"] * t
-        return (coordinate - centre - a) % (b - a) + a
+    @property
+    def bulk(self):
+        return self.square["vx"], self.square["vy"]
 
-    def exact_at(self, pos, t):
+    def state(self, dx, dy):
         s = self.square
-        pos = np.atleast_2d(pos)
-        inside = np.all([np.abs(self._offset(pos[k], t, k)) < s["half"] for k in range(2)], axis=0)
+        inside = (np.abs(dx) < s["half"]) & (np.abs(dy) < s["half"])
         rho = np.where(inside, s["rho_in"], s["rho_out"])
-        return primitive_dict(rho, np.full_like(rho, s["vx"]), np.full_like(rho, s["p0"]), self.gamma)
-
-    def exact(self, x, t):
-        """Along the line through the square's centre, parallel to x."""
-        x = np.asarray(x, dtype=np.float64)
-        return self.exact_at(np.array([x, np.full_like(x, self.square["vy"] * t)]), t)
-
-    def initial_at(self, pos):
-        state = self.exact_at(pos, 0.0)
-        return np.array([state["rho"], state["v"], state["p"]])
-
-    def initial(self, x):
-        state = self.exact(x, 0.0)
-        return np.array([state["rho"], state["v"], state["p"]])
-
-    def velocity(self, pos, v):
-        pos = np.atleast_2d(pos)
-        return np.array([np.full(pos.shape[1], self.square["vx"]), np.full(pos.shape[1], self.square["vy"])])
-
-    def in_cut(self, solution):
-        """The particles within a spacing of the line through the square's centre."""
-        dy = self._offset(solution["y"].values, solution.attrs["t"], 1)
-        return np.abs(dy) < np.sqrt(volumes(solution))
+        return rho, np.full_like(rho, s["vx"]), np.full_like(rho, s["vy"]), np.full_like(rho, s["p0"])
 
     def lattice(self, method):
         no_auto_domain(method, "")

@@ -157,7 +157,7 @@ def build(problem, method, name=None):
         domain = (float(np.min(x[~lat.frozen] - half)), float(np.max(x[~lat.frozen] + half)))
     coefficients = {k: float(method[k]) for k in ("alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta",
                                                   "alpha_min", "switch_sigma", "eta")}
-    return Scene(pos=pos, vel=problem.velocity(pos, v), rho=rho, e=e, m=np.full(x.size, lat.mass), h=h,
+    return Scene(pos=pos, vel=problem.velocity(pos, v), rho=rho, e=e, m=np.broadcast_to(np.asarray(lat.mass, float), x.shape).copy(), h=h,
                  gamma=problem.gamma, t_end=problem.t_end, domain=domain, terms=tuple(method["terms"]),
                  kernel=method["kernel"], boundary=boundary, precision=method["precision"], frozen=lat.frozen,
                  name=name or problem.name, full_domain_particles=lat.full, box=lat.box,
