@@ -68,7 +68,8 @@ def test_the_best_variant_converges_on_the_vortex():
 @pytest.mark.slow
 def test_constant_viscosity_stalls_where_the_best_variant_converges():
     """32^2 to 128^2: the defaults (cubic spline, h = 4/3 dx, constant alpha = 1) lose the
-    vortex's speed to viscosity and converge at order 0.3 (measured: 0.230, 0.184, 0.150);
+    vortex's speed to viscosity and converge at order 0.3 (measured: 0.230, 0.184, 0.150,
+    and 0.133 at 256^2; the best variant 0.129, 0.0651, 0.0399, 0.0265: reports/gresho/);
     the best variant's order is at least 0.5 and its error below half the defaults' at
     every resolution."""
     resolutions = (32, 64, 128)
