@@ -6,7 +6,8 @@ and the time loop's speed on each. Prints a table, writes JSON to the folder giv
 
 --scenes adds every scene under studies/scenes (each one's own terms: adaptive h, the
 switch, conductivity, pressure-energy) and sod-2d, sod-3d and gresho, CUDA against the
-CPU, 2D and 3D first; --scenes-only runs those without the seed.
+CPU, 2D and 3D first; --scenes-only runs those without the seed; --scene=NAME (repeated)
+runs only the scenes named.
 Without --seed-only the batched sweep and speed against error follow, so one call runs
 the whole check.
 """
@@ -57,6 +58,8 @@ def compare_scenes(save):
     for each), 2D and 3D first; `save(rows)` after each, so a run cut short keeps them."""
     rows = {}
     names = scenes.names() + [p for p in PROBLEMS if p not in scenes.names()]
+    chosen = [a.split("=", 1)[1] for a in sys.argv if a.startswith("--scene=")]
+    names = [name for name in names if name in chosen] if chosen else names
     names.sort(key=lambda name: scenes.method_for(name, SMALLER.get(name, {}))[0].dim == 1)
     for name, over in ((name, SMALLER.get(name, {})) for name in names):
         problem, method = scenes.method_for(name, over)

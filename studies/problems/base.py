@@ -61,7 +61,7 @@ def extruded(lattice, dim, support):
     if dim == 1:
         return lattice
     dy = float(lattice.spacing.max())
-    rows = math.floor(3.0 * support / dy) + 1
+    rows = math.floor(3.0 * support / dy * (1.0 + 1e-9)) + 1  # more than three, also where they divide
     y = (np.arange(rows) + 0.5) * dy
     grids = np.meshgrid(np.arange(lattice.x.size), *([y] * (dim - 1)), indexing="ij")
     index = grids[0].ravel()
