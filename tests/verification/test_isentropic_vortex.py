@@ -9,7 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from studies import problems
+from studies import problems, scenes
+from studies.io import norms
+from studies.run import particles
 
 
 def test_the_vortex_is_isentropic_and_in_balance():
@@ -38,3 +40,21 @@ def test_the_state_comes_back_after_one_crossing():
     for q in ("rho", "v", "p"):
         assert np.allclose(back[q], start[q], rtol=1e-12, atol=1e-14), q
     assert not np.allclose(half["rho"], start["rho"], rtol=1e-3)
+
+
+def test_the_variant_chosen_on_gresho_converges_on_the_smooth_vortex():
+    """The Gresho study's best settings (viscosity switch, Wendland C4 at h = 2 dx), on a
+    problem they were not chosen on: L1(rho) and L1(v) fall from 32^2 to 64^2 at an order
+    of at least 0.5, the 2D/3D issue's bar for the vortex (measured on the 2-core CI-like
+    machine: rho 1.77e-2, 1.03e-2, 5.58e-3 and v 3.19e-2, 1.69e-2, 9.36e-3 at 32^2, 64^2,
+    128^2, orders 0.8 to 0.9; the defaults' v 3.65e-2, 2.67e-2, 2.00e-2, order 0.4).
+    The same compile as the Gresho test's."""
+    errors = []
+    for n in (32, 64):
+        problem, method = scenes.method_for("isentropic-vortex", {
+            "n": n, "kernel": "wendland-c4", "eta": 2.0,
+            "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity", "viscosity-switch"]})
+        sol, _ = particles.run_sph(problem, method, backend="cpu")
+        errors.append(norms.errors(sol, problem)["L1"])
+    for q in ("rho", "v"):
+        assert math.log2(errors[0][q] / errors[1][q]) >= 0.5, (q, errors)
