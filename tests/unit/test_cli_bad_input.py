@@ -27,6 +27,7 @@ CASES = [
     (["run", "gresho1d.toml"], "dim = 1: a vortex problem is set up in 2D only"),
     (["run", "gresho-open.toml"], "boundary = 'transmissive': the vortex sits in a periodic box"),
     (["study", "variant.toml"], "sweep.variant = 'fast': no [variants.fast] table"),
+    (["run", "square", "--n", "30"], "n = 30: the square's edges at +-0.25 must fall between lattice rows"),
     (["seed", "--backend", "tpu"], "backend = 'tpu'"),
     (["study", "missing.toml"], "study = 'missing.toml': no such file"),
     (["study", "alpha.toml", "--backend", "cpu"], "sweep.alpha = 'big'"),
