@@ -28,7 +28,8 @@ reach_copy() {
   grep -c "^REACH = $1$" /tmp/reach$1/sph/engine.py > $OUT/reach$1_patched.txt
 }
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv > $OUT/smi.txt
-git rev-parse HEAD > $OUT/commit.txt 2>&1; snap
+# the sources that ran, by their hash (the device copy carries the files, not the git history)
+PYTHONPATH=. python3 -c "from studies.io.describe import code_version; print(code_version())" > $OUT/code_version.txt 2>&1; snap
 case "${1:-1}" in
 0)
 # a short lease (~560 s at most, each step under its own timeout; a call cut short still
