@@ -215,10 +215,9 @@ def assemble(study, keys, store, backend):
         status[index], message[index] = sol.attrs["status"], sol.attrs["message"]
         if "device" in sol.attrs:
             devices.add(sol.attrs["device"])
-        n = sol.sizes["x"]
-        start[index], count[index] = offset, n
-        offset += n
-        coordinate, fields = study.problem.profile(sol)  # distances and radial v for a radial problem
+        coordinate, fields = study.problem.profile(sol)  # distances and radial v for a radial problem; a cut
+        start[index], count[index] = offset, coordinate.size
+        offset += coordinate.size
         chunks["x"].append(coordinate)
         for q in FIELDS:
             chunks[q].append(fields[q])
