@@ -172,3 +172,18 @@ def test_summary_shows_each_computation_once():
     assert {r[2] for r in sph} == {"summation", "continuity"}
     # density does not apply to a mesh solver: one row per solver and resolution, shown as "-"
     assert len(mesh) == (ds.sizes["solver"] - 1) * ds.sizes["resolution"] and {r[2] for r in mesh} == {"-"}
+
+
+def test_a_study_of_a_problem_with_a_cut_stores_the_cut_profiles(tmp_path):
+    """The square's profile is the line through its centre: the dataset keeps those
+    points, each case's count theirs (the pressure-energy variant at 16 along x shares
+    the square test's compile)."""
+    s = reduced("square", [16, 32], variant=["pressure-energy"])
+    ds, _ = runner.run(s, tmp_path, backend="cpu")
+    count = ds.profile_count.values.ravel()
+    assert count.sum() == ds.profile_x.size and np.all(count > 0)
+    assert np.all(count < np.array([448, 1792]))  # fewer than the particles: a cut
+    start = int(ds.profile_start.values.ravel()[0])
+    first = slice(start, start + int(count[0]))
+    inside = np.abs(ds.profile_x.values[first]) < 0.25
+    assert np.allclose(ds.profile_rho.values[first][inside].max(), 4.0, rtol=0.05)
