@@ -16,15 +16,27 @@ same data file, and a load would return the other scene's code. One key to a fil
 writers at once write the same thing (numba writes both files through a rename).
 A save deletes the files of other engine sources or numba settings in its folder.
 SPH_VERIFY_JIT_CACHE=0 turns it off; the files are in sph/__pycache__ (else numba's
-user-wide cache directory) and safe to delete."""
+user-wide cache directory) and safe to delete.
+
+numba names each compiled function `qualname$N` (in its symbol too), N from a counter
+that every process starts at 1. Code compiled in two processes, loaded into a third (or
+loaded beside code compiled there), then defines one symbol twice with different bodies,
+and the process's JIT links calls to whichever came first: a 1D scene's loops called a
+2D scene's bodies and crashed, or ran and gave wrong numbers. This module starts the
+counter at a random 40-bit offset instead, so that no two processes share names."""
 import hashlib
+import itertools
 import os
 import re
+import secrets
 from functools import lru_cache
 from pathlib import Path
 
 import numba
+from numba.core.bytecode import FunctionIdentity
 from numba.core.caching import FunctionCache, IndexDataCacheFile
+
+FunctionIdentity._unique_ids = itertools.count(secrets.randbits(40) << 20)
 
 
 def sources_digest(folder):

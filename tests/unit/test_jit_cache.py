@@ -133,3 +133,17 @@ def test_a_function_numba_caches_calls_only_its_own_file():
         for callee in _calls(f):
             assert callee.py_func.__module__ == f.py_func.__module__, \
                 f"{f.py_func.__module__}.{f.py_func.__name__} is cached and calls {callee.py_func.__module__}.{callee.py_func.__name__}"
+
+
+def test_two_processes_name_their_compiled_functions_apart():
+    """Code from two processes' compiles, loaded into one, must not define one symbol
+    twice (numba's names carry a per-process counter): each process starts it at its own
+    random offset. Before, loading a 2D pressure-energy scene's loops and a 1D Sod's,
+    compiled in different processes, into one crashed it."""
+    import subprocess
+    import sys
+    probe = ("import sph.jit_cache; from numba.core.bytecode import FunctionIdentity; "
+             "print(next(FunctionIdentity._unique_ids))")
+    first, second = (int(subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                                        check=True).stdout) for _ in range(2))
+    assert first != second and min(first, second) >= 1 << 20
