@@ -57,6 +57,7 @@ def _l1_v(variant, n):
     return norms.errors(sol, problem)["L1"]["v"]
 
 
+@pytest.mark.slow
 def test_the_best_variant_converges_on_the_vortex():
     """The viscosity switch with the Wendland C4 kernel at h = 2 dx: L1(v_phi) from 32^2
     to 64^2 particles falls at an order of at least 0.5, the issue's target for the best

@@ -48,7 +48,8 @@ def test_the_variant_chosen_on_gresho_converges_on_the_smooth_vortex():
     of at least 0.5, the 2D/3D issue's bar for the vortex (measured on the 2-core CI-like
     machine: rho 1.77e-2, 1.03e-2, 5.58e-3 and v 3.19e-2, 1.69e-2, 9.36e-3 at 32^2, 64^2,
     128^2, orders 0.8 to 0.9; the defaults' v 3.65e-2, 2.67e-2, 2.00e-2, order 0.4).
-    The same compile as the Gresho test's."""
+    In CI in place of the Gresho test (slow: 68 s on the CI-like machine), which
+    shares its compile."""
     errors = []
     for n in (32, 64):
         problem, method = scenes.method_for("isentropic-vortex", {
