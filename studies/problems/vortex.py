@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.problems.base import Problem, cubic_lattice, no_auto_domain, number, primitive_dict, table
+from studies.problems.base import Problem, cubic_lattice, no_auto_domain, number, table
 
 VORTEX_KEYS = frozenset({"rho0", "p0"})
 # the vortex's two radii: the peak of v_phi and its outer edge
@@ -58,13 +58,9 @@ class Vortex(Problem):
         rho0, p0 = self.vortex["rho0"], self.vortex["p0"]
         inner, ring = r < R_PEAK, (r >= R_PEAK) & (r < R_EDGE)
         v = np.where(inner, 5.0 * r, np.where(ring, 2.0 - 5.0 * r, 0.0))
-        with np.errstate(divide="ignore"):
-            ring_p = 4.0 + 12.5 * r * r - 20.0 * r + 4.0 * np.log(np.where(ring, 5.0 * r, 1.0))
+        ring_p = 4.0 + 12.5 * r * r - 20.0 * r + 4.0 * np.log(np.where(ring, 5.0 * r, 1.0))
         p = p0 + rho0 * np.where(inner, 12.5 * r * r, np.where(ring, ring_p, -2.0 + 4.0 * np.log(2.0)))
         return np.array([np.full_like(r, rho0), v, p])
-
-    def exact(self, r, t):
-        return primitive_dict(*self.initial(r), self.gamma)
 
     def lattice(self, method):
         no_auto_domain(method, "")

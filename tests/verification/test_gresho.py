@@ -29,7 +29,6 @@ def test_the_vortex_is_in_equilibrium():
         below, above = problem.initial(np.array([edge * (1 - 1e-12), edge]))[2]
         assert above == pytest.approx(below, abs=1e-9)
     assert problem.initial(np.array([0.45]))[2][0] == pytest.approx(3.0 + 4.0 * math.log(2.0), rel=1e-15)
-    assert problem.exact(r, 1.0)["v"] == pytest.approx(v, abs=0)
 
 
 def test_the_norm_takes_the_azimuthal_velocity():
