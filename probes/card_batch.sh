@@ -89,5 +89,13 @@ timeout 90 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --l
 # classic Sod at 6400 and 12800 particles, now in the grid loop (L1 9.049e-4, 7.651e-4)
 for n in 6400 12800; do timeout 45 python3 -m studies.cli run sod --n $n --backend cuda > $OUT/run_$n.log 2>&1; done; snap
 ;;
-*) echo "card_batch.sh: part must be 0, 1 or 2, not '$1'" >&2; exit 2 ;;
+3)
+# the radial problems at the resolutions (each size written as it finishes):
+# Sedov 3D's front within 1% and its order over >= 3 sizes, Noh 3D within 10% of 64,
+# Noh 2D within 5% of 16
+(time timeout 240 python3 -m probes.radial_runs $OUT/radial --keep 12000 sedov-3d:48 sedov-3d:64 sedov-3d:96 sedov-3d:128) > $OUT/sedov3d.log 2>&1; snap
+(time timeout 150 python3 -m probes.radial_runs $OUT/radial --keep 12000 noh-3d:64 noh-3d:100 noh-3d:128) > $OUT/noh3d.log 2>&1; snap
+(time timeout 120 python3 -m probes.radial_runs $OUT/radial --keep 12000 noh-2d:400 noh-2d:800) > $OUT/noh2d.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0, 1, 2 or 3, not '$1'" >&2; exit 2 ;;
 esac

@@ -1,0 +1,72 @@
+"""Radial problems (Sedov, Noh) at the sizes a card is wanted for: each run's L1 over the
+problem's window, its front or plateau, energy drift, steps and wall time in one JSON line,
+and a thinned copy of its Solution (small enough to bring back from a lease) to draw.
+
+    python -m probes.radial_runs OUT [--backend cuda] [--keep 40000] SCENE:N [SCENE:N ...]
+
+Runs of one scene share a process, so the kernels compile once; each run is written as it
+finishes, so a lease cut short keeps the runs done."""
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def measures(sol, problem):
+    from studies.io import norms
+    out = {"L1": norms.errors(sol, problem)["L1"]}
+    if problem.kind == "sedov":
+        front, peak = norms.blast_front(sol, problem)
+        out.update(front=front, peak_rho=peak)
+    if problem.kind == "implosion":
+        out.update(plateau_rho=norms.implosion_plateau(sol, problem),
+                   exact_plateau=((problem.gamma + 1) / (problem.gamma - 1)) ** problem.dim)
+    return out
+
+
+def thinned(sol, keep, seed=0):
+    n = sol.sizes["x"]
+    if n <= keep:
+        return sol
+    pick = np.sort(np.random.default_rng(seed).choice(n, keep, replace=False))
+    return sol.isel(x=pick).assign_attrs(thinned_from=int(n))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out")
+    ap.add_argument("runs", nargs="+", metavar="SCENE:N")
+    ap.add_argument("--backend", default="cuda")
+    ap.add_argument("--keep", type=int, default=40000)
+    args = ap.parse_args(argv)
+    from studies import scenes
+    from studies.run import particles
+    from studies.io.solution import write_netcdf
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for spec in args.runs:
+        name, n = spec.rsplit(":", 1)
+        problem, method = scenes.method_for(name, {"n": int(n)})
+        start = time.perf_counter()
+        try:
+            sol, result = particles.run_sph(problem, method, backend=args.backend)
+        except Exception as err:  # a failed size must not stop the sizes after it
+            print(json.dumps({"run": spec, "error": f"{type(err).__name__}: {err}"}), flush=True)
+            continue
+        row = {"run": spec, "particles": int(sol.attrs["n_particles"]), "steps": int(sol.attrs["steps"]),
+               "wall_s": float(sol.attrs["wall_s"]), "compile_s": float(sol.attrs["compile_s"]),
+               "total_s": time.perf_counter() - start, "loop": sol.attrs["loop"], "device": sol.attrs["device"],
+               "energy_drift": float(sol.attrs["energy_drift"]), "t": float(sol.attrs["t"])}
+        row.update(measures(sol, problem))
+        with open(out / "runs.jsonl", "a") as f:
+            f.write(json.dumps(row) + "\n")
+        print(json.dumps(row), flush=True)
+        write_netcdf(thinned(sol, args.keep), out / f"{name}_{n}.nc")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
