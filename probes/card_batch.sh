@@ -97,5 +97,14 @@ for n in 6400 12800; do timeout 45 python3 -m studies.cli run sod --n $n --backe
 (time timeout 150 python3 -m probes.radial_runs $OUT/radial --keep 12000 noh-3d:64 noh-3d:100 noh-3d:128) > $OUT/noh3d.log 2>&1; snap
 (time timeout 120 python3 -m probes.radial_runs $OUT/radial --keep 12000 noh-2d:400 noh-2d:800) > $OUT/noh2d.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0, 1, 2 or 3, not '$1'" >&2; exit 2 ;;
+4)
+# adaptive h (eta 1.2) with the switch and conductivity on the radial problems: the 3D
+# implosion's 64x compression shrinks h 4x behind the shock, where fixed h smooths the
+# plateau across it
+ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosity-switch,artificial-conductivity,adaptive-h --set eta=1.2 --tag adaptive"
+(time timeout 200 python3 -m probes.radial_runs $OUT/radial --keep 12000 $ADAPT noh-3d:40 noh-3d:64 noh-3d:100) > $OUT/noh3d_adaptive.log 2>&1; snap
+(time timeout 150 python3 -m probes.radial_runs $OUT/radial --keep 12000 $ADAPT sedov-3d:48 sedov-3d:64 sedov-3d:96) > $OUT/sedov3d_adaptive.log 2>&1; snap
+(time timeout 100 python3 -m probes.radial_runs $OUT/radial --keep 12000 $ADAPT noh-2d:200 noh-2d:400) > $OUT/noh2d_adaptive.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 4, not '$1'" >&2; exit 2 ;;
 esac

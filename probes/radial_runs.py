@@ -2,7 +2,8 @@
 problem's window, its front or plateau, energy drift, steps and wall time in one JSON line,
 and a thinned copy of its Solution (small enough to bring back from a lease) to draw.
 
-    python -m probes.radial_runs OUT [--backend cuda] [--keep 40000] SCENE:N [SCENE:N ...]
+    python -m probes.radial_runs OUT [--backend cuda] [--keep 40000] [--set KEY=VALUE ...
+        --tag NAME] SCENE:N [SCENE:N ...]
 
 Runs of one scene share a process, so the kernels compile once; each run is written as it
 finishes, so a lease cut short keeps the runs done."""
@@ -41,22 +42,26 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", metavar="SCENE:N")
     ap.add_argument("--backend", default="cuda")
     ap.add_argument("--keep", type=int, default=40000)
+    ap.add_argument("--set", action="append", metavar="KEY=VALUE", help="a method key for every run")
+    ap.add_argument("--tag", default="", help="names the runs' variant in the rows and files")
     args = ap.parse_args(argv)
     from studies import scenes
     from studies.run import particles
     from studies.io.solution import write_netcdf
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    overrides = scenes.parse_set(args.set)
+    suffix = f"_{args.tag}" if args.tag else ""
     for spec in args.runs:
         name, n = spec.rsplit(":", 1)
-        problem, method = scenes.method_for(name, {"n": int(n)})
+        problem, method = scenes.method_for(name, dict(overrides, n=int(n)))
         start = time.perf_counter()
         try:
             sol, result = particles.run_sph(problem, method, backend=args.backend)
         except Exception as err:  # a failed size must not stop the sizes after it
             print(json.dumps({"run": spec, "error": f"{type(err).__name__}: {err}"}), flush=True)
             continue
-        row = {"run": spec, "particles": int(sol.attrs["n_particles"]), "steps": int(sol.attrs["steps"]),
+        row = {"run": spec + suffix, "set": args.set or [], "particles": int(sol.attrs["n_particles"]), "steps": int(sol.attrs["steps"]),
                "wall_s": float(sol.attrs["wall_s"]), "compile_s": float(sol.attrs["compile_s"]),
                "total_s": time.perf_counter() - start, "loop": sol.attrs["loop"], "device": sol.attrs["device"],
                "energy_drift": float(sol.attrs["energy_drift"]), "t": float(sol.attrs["t"])}
@@ -64,7 +69,7 @@ def main(argv=None):
         with open(out / "runs.jsonl", "a") as f:
             f.write(json.dumps(row) + "\n")
         print(json.dumps(row), flush=True)
-        write_netcdf(thinned(sol, args.keep), out / f"{name}_{n}.nc")
+        write_netcdf(thinned(sol, args.keep), out / f"{name}_{n}{suffix}.nc")
     return 0
 
 
