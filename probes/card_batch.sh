@@ -106,5 +106,11 @@ ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosit
 (time timeout 150 python3 -m probes.radial_runs $OUT/radial --keep 12000 $ADAPT sedov-3d:48 sedov-3d:64 sedov-3d:96) > $OUT/sedov3d_adaptive.log 2>&1; snap
 (time timeout 100 python3 -m probes.radial_runs $OUT/radial --keep 12000 $ADAPT noh-2d:200 noh-2d:400) > $OUT/noh2d_adaptive.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 4, not '$1'" >&2; exit 2 ;;
+5)
+# the Sedov 3D study (48^3 to 128^3, both densities): its cases (the whole particle sets)
+# stay on the card's machine; the dataset and figures come back
+(time timeout 450 python3 -m studies.cli study studies/sedov_3d.toml --backend cuda --out /tmp/sedov_3d) > $OUT/sedov_3d_study.log 2>&1
+mkdir -p $OUT/sedov_3d && cp /tmp/sedov_3d/*.nc /tmp/sedov_3d/*.png $OUT/sedov_3d/; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 5, not '$1'" >&2; exit 2 ;;
 esac

@@ -24,7 +24,8 @@ def add_parsers(sub):
     mx.add_argument("--out", default="matrix-out",
                     help="folder for the dataset, the case store, the figure (default: %(default)s)")
     mx.set_defaults(func=_matrix)
-    pl = sub.add_parser("plot", help="draw a study dataset's convergence, speed-error and profile figures")
+    pl = sub.add_parser("plot", help="draw a study dataset's convergence, speed-error and profile figures, "
+                                     "or a run's profile against the exact solution")
     pl.add_argument("dataset", help="a study dataset (netCDF) that `sph-verify study` wrote")
     pl.add_argument("--out", help="folder for the PNGs (default: beside the dataset)")
     pl.set_defaults(func=_plot)
@@ -80,10 +81,36 @@ def _plot(args):
     try:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             is_study = "resolution" in ds.dims and "study" in ds.attrs
+            is_run = "solver" in ds.attrs and "problem" in ds.attrs
     except (OSError, ValueError) as err:
         raise InputError(f"dataset = {args.dataset!r}: not a netCDF dataset ({type(err).__name__})") from None
+    if is_run and not is_study:
+        print(f"wrote {_plot_run(path, args.out)}")
+        return
     if not is_study:
-        raise InputError(f"dataset = {args.dataset!r}: not a study dataset (no resolution axis); "
-                         "`sph-verify run ... --plot` draws a single run")
+        raise InputError(f"dataset = {args.dataset!r}: neither a study dataset (no resolution axis) "
+                         "nor a run's Solution (no solver and problem attributes)")
     for p in study_plots.plot_all(path, args.out):
         print(f"wrote {p}")
+
+
+def _plot_run(path, out):
+    """A run's profile against the exact solution, as `run --plot` draws it, from its
+    netCDF (a card's run brought back, thinned or whole)."""
+    import json
+    from studies import problems
+    import xarray as xr
+    from studies.report import plots
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        sol = ds.load()
+    problem = problems.load(sol.attrs["problem"])
+    method = json.loads(sol.attrs["method"]) if sol.attrs["solver"] == "sph" else {}
+    n = sol.attrs.get("n_particles", sol.sizes["x"])
+    label = f"{sol.attrs['solver']}, {n} {'particles' if sol.attrs['solver'] == 'sph' else 'cells'}"
+    if "n" in method and problem.dim > 1:
+        label += f" ({method['n']} along x)"
+    if "thinned_from" in sol.attrs:
+        label += f", {sol.sizes['x']} shown"
+    target = Path(out or path.parent) / f"{path.stem}.png"
+    return plots.profiles({label: plots.solution_profile(sol, problem)}, problem, sol.attrs["t"],
+                          problem.window, target)

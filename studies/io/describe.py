@@ -19,6 +19,7 @@ AXES = {"y": "position along y", "z": "position along z", "vy": "velocity along 
 # long name and units of the other variables the datasets hold
 VARIABLES = {
     "wall_s": ("wall time of the time loop", "s"), "steps": ("time steps", "1"),
+    "profile_total": ("points of the case's profile before it was thinned to the stored ones", "1"),
     "median_s": ("median wall time of the time loop over the repeats", "s"),
     "min_s": ("fastest repeat of the time loop", "s"), "max_s": ("slowest repeat of the time loop", "s"),
     "spread": ("slowest over fastest repeat", "1"), "s_per_step": ("median wall time a step", "s"),

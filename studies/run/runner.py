@@ -20,6 +20,7 @@ from studies import scenes
 from studies.io.describe import code_version
 from studies.io.solution import FIELDS, make_solution, volumes, write_netcdf
 
+PROFILE_POINTS = 40000  # a 3D case's profile beyond this is a sample: 128^3 whole is 80 MB
 SHORT_S = 1.0  # cases whose time loop is shorter than this are timed as a median of repeats
 
 
@@ -184,7 +185,9 @@ def _metric_names(study):
 
 def assemble(study, keys, store, backend):
     """The study dataset from the stored cases: metrics over the sweep dims; profiles
-    ragged along `point`, each case's slice given by profile_start and profile_count.
+    ragged along `point`, each case's slice given by profile_start and profile_count
+    (at most PROFILE_POINTS a case, drawn at random with a fixed seed from the
+    profile_total it had).
     Each computation is stored once, at its canonical point: the other points along an
     axis that does not apply to its solver (density for a mesh solver) have status n/a,
     no metrics and no profile."""
@@ -195,6 +198,7 @@ def assemble(study, keys, store, backend):
     message = np.empty(shape, dtype=object)
     start = np.zeros(shape, dtype=np.int64)
     count = np.zeros(shape, dtype=np.int64)
+    total = np.zeros(shape, dtype=np.int64)
     chunks = {q: [] for q in ("x",) + FIELDS}
     offset = 0
     devices = set()
@@ -216,6 +220,10 @@ def assemble(study, keys, store, backend):
         if "device" in sol.attrs:
             devices.add(sol.attrs["device"])
         coordinate, fields = study.problem.profile(sol)  # distances and radial v for a radial problem; a cut
+        total[index] = coordinate.size
+        if coordinate.size > PROFILE_POINTS:
+            pick = np.sort(np.random.default_rng(0).choice(coordinate.size, PROFILE_POINTS, replace=False))
+            coordinate, fields = coordinate[pick], {q: a[pick] for q, a in fields.items()}
         start[index], count[index] = offset, coordinate.size
         offset += coordinate.size
         chunks["x"].append(coordinate)
@@ -226,6 +234,7 @@ def assemble(study, keys, store, backend):
     data["message"] = (dims, message.astype(str))
     data["profile_start"] = (dims, start)
     data["profile_count"] = (dims, count)
+    data["profile_total"] = (dims, total)
     for q, parts in chunks.items():
         data[f"profile_{q}"] = ("point", np.concatenate(parts) if parts else np.zeros(0))
     coords = {d: np.array(v) for d, v in study.axes.items()}

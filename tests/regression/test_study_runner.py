@@ -174,10 +174,11 @@ def test_summary_shows_each_computation_once():
     assert len(mesh) == (ds.sizes["solver"] - 1) * ds.sizes["resolution"] and {r[2] for r in mesh} == {"-"}
 
 
-def test_a_study_of_a_problem_with_a_cut_stores_the_cut_profiles(tmp_path):
+def test_a_study_of_a_problem_with_a_cut_stores_the_cut_profiles(tmp_path, monkeypatch):
     """The square's profile is the line through its centre: the dataset keeps those
     points, each case's count theirs (the pressure-energy variant at 16 along x shares
-    the square test's compile)."""
+    the square test's compile). A profile longer than PROFILE_POINTS is stored as a
+    sample of that many, its length before in profile_total."""
     s = reduced("square", [16, 32], variant=["pressure-energy"])
     ds, _ = runner.run(s, tmp_path, backend="cpu")
     count = ds.profile_count.values.ravel()
@@ -187,3 +188,12 @@ def test_a_study_of_a_problem_with_a_cut_stores_the_cut_profiles(tmp_path):
     first = slice(start, start + int(count[0]))
     inside = np.abs(ds.profile_x.values[first]) < 0.25
     assert np.allclose(ds.profile_rho.values[first][inside].max(), 4.0, rtol=0.05)
+    assert np.array_equal(ds.profile_total.values.ravel(), count)
+    monkeypatch.setattr(runner, "PROFILE_POINTS", 50)
+    thinned, _ = runner.run(s, tmp_path, backend="cpu")  # the cases are stored: assembled again
+    assert np.array_equal(thinned.profile_count.values.ravel(), np.minimum(count, 50))
+    assert np.array_equal(thinned.profile_total.values.ravel(), count)
+    t1, n1 = int(thinned.profile_start.values.ravel()[1]), int(count[1])
+    kept = thinned.profile_x.values[t1:t1 + 50]  # the second case's sample, from its whole profile
+    s1 = int(ds.profile_start.values.ravel()[1])
+    assert np.all(np.isin(kept, ds.profile_x.values[s1:s1 + n1]))
