@@ -137,25 +137,31 @@ class Scene:
             if mode != "free" and not np.all(inside):
                 bad(f"pos[{k}]", (float(self.pos[k].min()), float(self.pos[k].max())),
                     f"a {mode} axis's particles must lie in [{lo}, {hi}{')' if mode == 'periodic' else ']'}")
-        unknown = [t for t in self.terms if t not in TERMS]
-        if unknown:
-            bad("terms", unknown[0], f"unknown term; known: {', '.join(TERMS)}")
-        if sum(t in DENSITY_TERMS for t in self.terms) != 1:
-            bad("terms", list(self.terms), f"need exactly one of {', '.join(DENSITY_TERMS)}")
-        for required in ("momentum", "energy"):
-            if required not in self.terms:
-                bad("terms", list(self.terms), f"gas dynamics needs {required!r}")
-        if "density-diffusion" in self.terms and "continuity-density" not in self.terms:
-            bad("terms", list(self.terms), "density-diffusion acts on continuity-density only")
-        if "adaptive-h" in self.terms and "summation-density" not in self.terms:
-            bad("terms", list(self.terms), "adaptive-h is solved with summation-density")
-        if "pressure-energy" in self.terms and "summation-density" not in self.terms:
-            bad("terms", list(self.terms), "pressure-energy is built on summation-density")
-        if "viscosity-switch" in self.terms:
-            if "monaghan-viscosity" not in self.terms:
-                bad("terms", list(self.terms), "viscosity-switch needs monaghan-viscosity")
-            if not 0.0 <= self.alpha_min <= self.alpha or self.alpha == 0.0:
-                bad("alpha_min", self.alpha_min, f"the switch needs 0 <= alpha_min <= alpha = {self.alpha} > 0")
+        check_terms(self.terms)
+        if "viscosity-switch" in self.terms and (not 0.0 <= self.alpha_min <= self.alpha or self.alpha == 0.0):
+            bad("alpha_min", self.alpha_min, f"the switch needs 0 <= alpha_min <= alpha = {self.alpha} > 0")
+
+
+def check_terms(terms):
+    """SceneError unless `terms` is a set of terms that work together."""
+    def bad(why, value=None):
+        raise SceneError(f"terms = {list(terms)!r}: {why}" if value is None else f"terms = {value!r}: {why}")
+
+    unknown = [t for t in terms if t not in TERMS]
+    if unknown:
+        bad(f"unknown term; known: {', '.join(TERMS)}", unknown[0])
+    if sum(t in DENSITY_TERMS for t in terms) != 1:
+        bad(f"need exactly one of {', '.join(DENSITY_TERMS)}")
+    for required in ("momentum", "energy"):
+        if required not in terms:
+            bad(f"gas dynamics needs {required!r}")
+    needs = {"density-diffusion": ("continuity-density", "acts on continuity-density only"),
+             "adaptive-h": ("summation-density", "is solved with summation-density"),
+             "pressure-energy": ("summation-density", "is built on summation-density"),
+             "viscosity-switch": ("monaghan-viscosity", "needs monaghan-viscosity")}
+    for term, (other, why) in needs.items():
+        if term in terms and other not in terms:
+            bad(f"{term} {why}")
 
 
 # adaptive h may grow to this factor of the scene's largest initial h: the cells are made

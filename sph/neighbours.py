@@ -19,9 +19,11 @@ def make_search(dim, reach, wrap):
     periodic along the axes whose bits are set in `wrap` (sph.boundaries.wrap_mask)."""
     side = 2 * reach + 1  # cells a neighbour search visits along each axis
     periodic = wrap & 1
-    # in 1D those cells hold one run of slots (the particles are sorted by cell), in two
-    # or three pieces where a periodic search wraps; otherwise one cell a segment
-    segments = (3 if periodic else 1) if dim == 1 else side**dim
+    # axis 0 has stride 1, so the cells a search visits along it are one run of slots (the
+    # particles are sorted by cell), in two or three pieces where the search wraps round
+    # axis 0; a search visits one such run for each row of cells across the other axes
+    pieces = 3 if periodic else 1
+    segments = side ** (dim - 1) * pieces
 
     @numba.njit(inline="always")
     def coord(x, k, grid_f, grid_i):
@@ -36,21 +38,21 @@ def make_search(dim, reach, wrap):
         return lin
 
     @numba.njit(inline="always")
-    def neighbour_cell(i, o, s):
-        """Linear index of the o-th of the side^dim cells around particle i, or -1."""
-        lin = 0
-        for k in range(dim):
-            step = 1
-            for _ in range(k):
-                step *= side
-            ck = coord(s.pos[k, i], k, s.grid_f, s.grid_i) + (o // step) % side - reach
+    def row_base(i, row, s):
+        """Linear index of the axis-0 origin of the row-th of the side^(dim-1) rows of cells
+        around particle i, or -1 where the row lies outside a non-periodic axis."""
+        base = 0
+        step = 1
+        for k in range(1, dim):
+            ck = coord(s.pos[k, i], k, s.grid_f, s.grid_i) + (row // step) % side - reach
+            step *= side
             n = s.grid_i[k]
             if (wrap >> k) & 1:
                 ck = (ck + n) % n
             elif ck < 0 or ck >= n:
                 return -1
-            lin += ck * s.grid_i[dim + k]
-        return lin
+            base += ck * s.grid_i[dim + k]
+        return base
 
     @numba.njit(inline="always")
     def cell_run(first, last, s):
@@ -62,23 +64,22 @@ def make_search(dim, reach, wrap):
 
     @numba.njit(inline="always")
     def segment(i, o, s):
-        """(start, count) of the o-th run of candidate slots for particle i, in the order
-        of the cells: in 1D the cells within `reach` of i's (with periodic wrap: the
-        wrapped-round cells below, those in the box, the wrapped-round cells above),
-        otherwise the o-th cell around i's."""
-        if dim > 1:
-            cell = neighbour_cell(i, o, s)
-            if cell < 0:
-                return 0, 0
-            return s.cell_start[cell], s.cell_count[cell]
+        """(start, count) of the o-th run of candidate slots for particle i: in the row of
+        cells o // pieces, the cells within `reach` of i's along axis 0 (with periodic
+        wrap: the wrapped-round cells below, those in the box, the wrapped-round cells
+        above)."""
+        base = row_base(i, o // pieces, s)
+        if base < 0:
+            return 0, 0
         n = s.grid_i[0]
         c = coord(s.pos[0, i], 0, s.grid_f, s.grid_i)
         lo, hi = c - reach, c + reach
-        if o == 1 or not periodic:
-            return cell_run(max(lo, 0), min(hi, n - 1), s)
-        if o == 0:
-            return cell_run(lo + n, n - 1, s)
-        return cell_run(0, hi - n, s)
+        piece = o % pieces
+        if piece == 1 or not periodic:
+            return cell_run(base + max(lo, 0), base + min(hi, n - 1), s)
+        if piece == 0:
+            return cell_run(base + lo + n, base + n - 1, s)
+        return cell_run(base, base + hi - n, s)
 
     @numba.njit(inline="always")
     def h_cap(grid_f):

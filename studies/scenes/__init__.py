@@ -17,7 +17,7 @@ import tomllib
 
 import numpy as np
 
-from sph.engine import DENSITY_TERMS, PRECISIONS, Scene
+from sph.engine import DENSITY_TERMS, PRECISIONS, Scene, SceneError, check_terms
 from studies import problems
 from studies.io.errors import InputError
 
@@ -85,7 +85,9 @@ def with_density(method, density):
     if term not in DENSITY_TERMS:
         raise InputError(f"density = {density!r}: must be summation or continuity")
     terms = [t for t in method["terms"] if t not in DENSITY_TERMS]
-    return dict(method, terms=[term] + terms)
+    out = dict(method, terms=[term] + terms)
+    _check(out)
+    return out
 
 
 def density_of(method):
@@ -134,6 +136,10 @@ def _check(method):
         raise InputError(f"domain = 'auto': needs free or buffer ends, not boundary = {method['boundary']!r}")
     if not isinstance(method["terms"], list):
         raise InputError(f"terms = {method['terms']!r}: must be a list of term names")
+    try:  # here, so that a study is refused before its first case, not at its first bad one
+        check_terms(method["terms"])
+    except SceneError as err:
+        raise InputError(str(err)) from None
 
 
 def build(problem, method, name=None):

@@ -152,6 +152,10 @@ def test_dask_local_cluster_equals_the_local_executor(tmp_path):
     ('problem = "sod"\nwindow = [-2.0, 0.0]\n[sweep]\nsolver = ["muscl"]\nresolution = [100]\n', "window"),
     ('problem = "sod"\n[sweep]\nsolver = []\nresolution = [100]\n', "sweep.solver = []"),
     ('problem = "sod"\ncolour = 1\n[sweep]\nsolver = ["muscl"]\nresolution = [100]\n', "colour"),
+    # a variant crossed with a density it cannot take: refused before the first case runs
+    ('problem = "sod"\n[sweep]\nsolver = ["sph"]\nresolution = [100]\ndensity = ["summation", "continuity"]\n'
+     'variant = ["a"]\n[variants.a]\nterms = ["summation-density", "momentum", "energy", "adaptive-h"]\n',
+     "adaptive-h is solved with summation-density"),
 ])
 def test_bad_study_files_exit_2_and_write_nothing(tmp_path, capsys, text, field):
     spec = tmp_path / "bad.toml"

@@ -22,6 +22,10 @@ def test_run_writes_a_particle_solution(tmp_path, capsys):
     assert ds.attrs["steps"] > 100 and 0 < ds.attrs["wall_s"] < 60
     assert json.loads(ds.attrs["method"])["h"] == 0.01
     assert np.all(np.diff(ds.x.values) >= 0)
+    # `plot` draws the written run against the exact solution, as --plot did
+    assert main(["plot", str(out), "--out", str(tmp_path / "figs")]) == 0
+    drawn = tmp_path / "figs" / "seed.png"
+    assert str(drawn) in capsys.readouterr().out and drawn.stat().st_size > 0.5 * (tmp_path / "p.png").stat().st_size
 
 
 @pytest.mark.parametrize("args,field", [
