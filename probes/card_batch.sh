@@ -112,5 +112,13 @@ ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosit
 (time timeout 450 python3 -m studies.cli study studies/sedov_3d.toml --backend cuda --out /tmp/sedov_3d) > $OUT/sedov_3d_study.log 2>&1
 mkdir -p $OUT/sedov_3d && cp /tmp/sedov_3d/*.nc /tmp/sedov_3d/*.png $OUT/sedov_3d/; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 5, not '$1'" >&2; exit 2 ;;
+6)
+# the search by rows of cells with two cells to a support in 2D/3D, against .base (the
+# tree of parts 3-5: one cell to a support, a lookup a cell; with probes/ copied in), in
+# one call: sedov-3d at 64^3 each, then the new search's CUDA against its CPU twin
+(cd .base && PYTHONPATH=/tmp/site:. timeout 60 python3 -m probes.radial_runs $OUT/base --keep 1000 sedov-3d:64 noh-3d:64) > $OUT/base.log 2>&1; snap
+timeout 60 python3 -m probes.radial_runs $OUT/rows --keep 1000 sedov-3d:64 noh-3d:64 > $OUT/rows.log 2>&1; snap
+(time timeout 150 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=sedov-3d --scene=noh-2d) > $OUT/check.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 6, not '$1'" >&2; exit 2 ;;
 esac

@@ -167,14 +167,17 @@ def check_terms(terms):
 # adaptive h may grow to this factor of the scene's largest initial h: the cells are made
 # that much larger (and the engine caps h there), so no neighbour is ever missed
 H_GROWTH = 2.0
-# cells to a kernel support in 1D: a search over 2 REACH + 1 cells takes in 2 + 1 / REACH
-# supports for the 2 a neighbour can be in, and stays one run of slots. In more dimensions
-# every cell is a run of its own, (2 REACH + 1)^dim of them, so there cells stay a support.
+# cells to a kernel support: a search over 2 reach + 1 cells along an axis takes in
+# 2 + 1 / reach supports for the 2 a neighbour can be in. Along axis 0 those cells are one
+# run of slots; in 2D and 3D there is one such run for each row of cells across the other
+# axes, (2 reach + 1)^(dim - 1) of them, so more cells cost more runs: two cells to a
+# support there, the fastest of one to four on the CPU (docs/performance.md).
 REACH = 4
+REACH_ND = 2
 
 
 def reach_of(scene):
-    return REACH if scene.dim == 1 else 1
+    return REACH if scene.dim == 1 else REACH_ND
 
 
 def _grid(scene):
@@ -202,9 +205,10 @@ def _grid(scene):
         # a search must not wrap onto itself: the 2 reach + 1 cells it visits must differ
         # (in 1D, where a search is one run, three supports)
         name = "domain" if k == 0 else f"box[{k - 1}]"
-        if mode == "periodic" and ncell[k] < (3 * reach if dim == 1 else 2 * reach + 1):
-            raise SceneError(f"{name} = {list(bounds[k])}: a periodic axis needs >= 3 kernel supports "
-                             f"({3 * support:.4g})")
+        cells = 3 * reach if dim == 1 else 2 * reach + 1
+        if mode == "periodic" and ncell[k] < cells:
+            raise SceneError(f"{name} = {list(bounds[k])}: a periodic axis needs >= {cells / reach:g} kernel "
+                             f"supports ({cells * size:.4g})")
         # a particle sees the images across one wall of an axis, never both
         if mode == "walls" and period[k] < 2 * support:
             raise SceneError(f"{name} = {list(bounds[k])}: a walled axis needs >= 2 kernel supports "
