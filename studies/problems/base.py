@@ -37,26 +37,55 @@ class Lattice:
         return self.spacing if self.dx is None else self.dx
 
 
-def cubic_lattice(problem, method, rho):
-    """n particles along each axis of the box domain^dim, at the centres of equal cells,
-    of uniform density rho: the lattice of a radial problem in 2D or 3D, its other axes
-    periodic or free as the problem's boundary is periodic or not."""
+def box_lattice(problem, method, rho):
+    """About n^dim particles of uniform density rho filling the box domain^dim, the lattice
+    of a radial problem in 2D or 3D, its other axes periodic or free as the problem's
+    boundary is periodic or not: n along each axis at the centres of equal cells, or with
+    lattice = "close-packed" hexagonal rows (2D) or face-centred cubic cells (3D) of about
+    as many particles, whose neighbours sit alike in every direction."""
     a, b = problem.domain
     n, dim = method["n"], problem.dim
-    dx = (b - a) / n
-    axis = a + (np.arange(n) + 0.5) * dx
-    pos = np.array([g.ravel() for g in np.meshgrid(*([axis] * dim), indexing="ij")])
+    if method["lattice"] == "close-packed":
+        pos, dx = (_hexagonal if dim == 2 else _face_centred)(a, b, n)
+    else:
+        dx = (b - a) / n
+        axis = a + (np.arange(n) + 0.5) * dx
+        pos = np.array([g.ravel() for g in np.meshgrid(*([axis] * dim), indexing="ij")])
     count = pos.shape[1]
+    spacing = (b - a) / count ** (1.0 / dim)  # (m / rho)^(1 / dim)
     mode = "periodic" if problem.boundary == "periodic" else "free"
-    return Lattice(pos[0], np.full(count, dx), np.zeros(count, bool), rho * dx**dim, count, pos[1:],
+    return Lattice(pos[0], np.full(count, spacing), np.zeros(count, bool), rho * spacing**dim, count, pos[1:],
                    ((a, b),) * (dim - 1), np.full(count, dx), (mode,) * (dim - 1))
+
+
+def _hexagonal(a, b, n):
+    """Rows of p particles, every other row shifted half a spacing, q rows (even, so that a
+    periodic box closes on the pattern), p q close to n^2 and the rows sqrt(3) / 2 of a
+    spacing apart as nearly as whole numbers allow. Returns (positions, spacing along x)."""
+    p = max(2, round(n * math.sqrt(math.sqrt(3.0) / 2.0)))
+    q = max(2, 2 * round(n * n / p / 2.0))
+    dx, dy = (b - a) / p, (b - a) / q
+    i, j = np.meshgrid(np.arange(p), np.arange(q), indexing="ij")
+    x = a + (i + 0.25 + 0.5 * (j % 2)) * dx  # 0.25 and 0.75: the pattern is symmetric about the centre
+    return np.array([x.ravel(), (a + (j + 0.5) * dy).ravel()]), dx
+
+
+def _face_centred(a, b, n):
+    """k^3 cubic cells of four particles (a corner and three face centres), 4 k^3 close to
+    n^3. Returns (positions, the spacing of the planes along x)."""
+    k = max(1, round(n / 4.0 ** (1.0 / 3.0)))
+    side = (b - a) / k
+    cell = np.array([g.ravel() for g in np.meshgrid(*([np.arange(k)] * 3), indexing="ij")])
+    basis = np.array([[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]]).T
+    pos = cell[:, :, None] + basis[:, None, :] + 0.25
+    return a + side * pos.reshape(3, -1), 0.5 * side
 
 
 def extruded(lattice, dim, support):
     """A 1D lattice of a planar problem repeated along dim - 1 periodic transverse axes, at
     the 1D lattice's coarsest spacing: the masses stay equal (the 1D spacing goes as 1 /
     rho), and the transverse box is the fewest rows that span more than three supports
-    (`support`: the largest the run may reach), the least a periodic search allows. The
+    (`support`: the largest the run may reach; a periodic search needs 2.5). The
     problem is the same along x: the d-dimensional code must reproduce the 1D result."""
     if dim == 1:
         return lattice
@@ -128,6 +157,7 @@ class Problem:
         return e
 
     radial = False  # whether the reference depends on the distance from the origin, not x
+    close_packed = False  # whether lattice = "close-packed" can place its particles (box_lattice)
 
     def coordinate(self, pos):
         """The coordinate the initial state and the reference depend on, of positions

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.problems.base import Problem, cubic_lattice, no_auto_domain, number, primitive_dict, table
+from studies.problems.base import Problem, box_lattice, no_auto_domain, number, primitive_dict, table
 
 STREAM_KEYS = frozenset({"rho0", "v0", "p0"})
 
@@ -22,6 +22,7 @@ class Implosion(Problem):
     kind = "implosion"
     KEYS = frozenset({"stream"})
     DIMS = (2, 3)
+    close_packed = True
     radial = True
 
     @classmethod
@@ -61,4 +62,4 @@ class Implosion(Problem):
 
     def lattice(self, method):
         no_auto_domain(method, "")
-        return cubic_lattice(self, method, self.stream["rho0"])
+        return box_lattice(self, method, self.stream["rho0"])

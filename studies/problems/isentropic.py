@@ -13,7 +13,7 @@ import numpy as np
 
 from studies.io.errors import InputError
 from studies.problems.advected import Advected
-from studies.problems.base import cubic_lattice, no_auto_domain, number, table
+from studies.problems.base import box_lattice, no_auto_domain, number, table
 
 VORTEX_KEYS = frozenset({"strength", "vx", "vy"})
 # the vortex's speed falls as e^(-r^2 / 2): by this distance from the centre it is below
@@ -26,6 +26,7 @@ class IsentropicVortex(Advected):
     vortex: dict  # strength (beta), vx, vy
 
     kind = "isentropic-vortex"
+    close_packed = True
     KEYS = frozenset({"vortex"})
 
     @classmethod
@@ -60,6 +61,6 @@ class IsentropicVortex(Advected):
 
     def lattice(self, method):
         no_auto_domain(method, "")
-        lattice = cubic_lattice(self, method, 1.0)
+        lattice = box_lattice(self, method, 1.0)
         rho = self.initial_at(np.vstack([lattice.x[None], lattice.transverse]))[0]
         return replace(lattice, mass=rho * lattice.mass)

@@ -11,7 +11,7 @@ import numpy as np
 
 from reference import sedov
 from studies.io.errors import InputError
-from studies.problems.base import Problem, cubic_lattice, no_auto_domain, number, table
+from studies.problems.base import Problem, box_lattice, no_auto_domain, number, table
 from studies.problems.piecewise import equal_mass
 
 BLAST_KEYS = frozenset({"rho0", "p0", "energy", "width", "x0"})
@@ -27,6 +27,10 @@ class Sedov(Problem):
 
     @property
     def radial(self):
+        return self.dim > 1
+
+    @property
+    def close_packed(self):
         return self.dim > 1
 
     @classmethod
@@ -77,7 +81,7 @@ class Sedov(Problem):
         if self.dim == 1:
             return equal_mass(self, method)
         no_auto_domain(method, "")
-        return cubic_lattice(self, method, self.blast["rho0"])
+        return box_lattice(self, method, self.blast["rho0"])
 
     def particle_energy(self, x, e, lattice, method):
         """The core particles' energy set so that they carry exactly the blast energy

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.problems.base import Problem, cubic_lattice, no_auto_domain, number, table
+from studies.problems.base import Problem, box_lattice, no_auto_domain, number, table
 
 VORTEX_KEYS = frozenset({"rho0", "p0"})
 # the vortex's two radii: the peak of v_phi and its outer edge
@@ -25,6 +25,7 @@ class Vortex(Problem):
     kind = "vortex"
     KEYS = frozenset({"vortex"})
     DIMS = (2,)
+    close_packed = True
     radial = True
 
     @classmethod
@@ -64,4 +65,4 @@ class Vortex(Problem):
 
     def lattice(self, method):
         no_auto_domain(method, "")
-        return cubic_lattice(self, method, self.vortex["rho0"])
+        return box_lattice(self, method, self.vortex["rho0"])

@@ -28,7 +28,7 @@ DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary"
             "delta": 0.1, "alpha_min": 0.1, "switch_sigma": 0.1, "domain": "full", "precision": "float64",
             "lattice": "seed"}
 DOMAINS = ("full", "auto")
-LATTICES = ("seed", "centred")
+LATTICES = ("seed", "centred", "close-packed")
 SCENE_BOUNDARIES = ("free", "buffer", "periodic", "walls")
 _FROM_PROBLEM = {"transmissive": "buffer", "periodic": "periodic", "reflective": "walls"}
 
@@ -60,6 +60,9 @@ def method_for(name, overrides=None):
     if method["boundary"] is None:
         method["boundary"] = _FROM_PROBLEM[problem.boundary]
     _check(method)
+    if method["lattice"] == "close-packed" and not problem.close_packed:
+        raise InputError(f"lattice = 'close-packed': a 2D or 3D lattice filling a box, which {problem.name} "
+                         f"(kind {problem.kind}, dim = {problem.dim}) does not take")
     return problem, method
 
 

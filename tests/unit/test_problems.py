@@ -68,3 +68,44 @@ def test_a_study_variant_sets_the_method_keys_it_names():
         S.case_key(study, {"solver": "sph", "resolution": 16, "variant": "c4"}, "v")
     with pytest.raises(InputError, match="variants: plain, c4 defined, but no sweep.variant axis"):
         S.parse(dict(data, sweep={"solver": ["sph"], "resolution": [16]}))
+
+
+def _neighbour_distances(pos, period, k):
+    """The k nearest distances of each particle, in a periodic box (minimum image) where
+    `period` is given."""
+    d = pos[:, :, None] - pos[:, None, :]
+    if period:
+        d -= period * np.round(d / period)
+    r = np.sqrt(np.sum(d * d, axis=0))
+    return np.sort(r, axis=1)[:, 1:k + 1]
+
+
+@pytest.mark.parametrize("name,n,neighbours,count", [("gresho", 16, 6, 270), ("noh-3d", 10, 12, 864)])
+def test_a_close_packed_lattice_has_its_neighbours_alike_in_every_direction(name, n, neighbours, count):
+    """Hexagonal rows in 2D, face-centred cubic cells in 3D: about n^dim particles (270
+    and 864 here, against 256 and 1000 on the cubic lattice: the nearest whole counts
+    of rows and cells), equal masses summing to rho times the box, and the first shell
+    of 6 (2D) or 12 (3D) neighbours at one distance: exactly in 3D, within 4% in 2D,
+    where the rows' spacing is rounded to close the periodic box (the free 3D box: its
+    inner particles, whose shells are whole)."""
+    from studies import scenes
+    problem, method = scenes.method_for(name, {"n": n, "lattice": "close-packed"})
+    scene = scenes.build(problem, method)
+    a, b = problem.domain
+    assert scene.n == count and np.allclose(scene.m, scene.m[0])
+    assert scene.m.sum() == pytest.approx(scene.rho[0] * (b - a) ** problem.dim, rel=1e-12)
+    periodic = problem.boundary == "periodic"
+    shell = _neighbour_distances(scene.pos, (b - a) if periodic else None, neighbours + 1)
+    if not periodic:
+        shell = shell[np.all(np.abs(scene.pos) < 0.6 * b, axis=0)]
+    first = shell[:, :neighbours]
+    assert first.max() / first.min() - 1 < (1e-12 if problem.dim == 3 else 0.04)
+    assert shell[:, neighbours].min() > 1.3 * first.max()  # the next shell is well beyond
+    assert np.abs(scene.pos.mean(axis=1)).max() < 1e-12  # centred on the origin like the problem
+
+
+def test_a_close_packed_lattice_is_refused_where_it_cannot_place_the_particles():
+    from studies import scenes
+    for name in ("sod", "square"):
+        with pytest.raises(InputError, match="lattice = 'close-packed'"):
+            scenes.method_for(name, {"lattice": "close-packed"})
