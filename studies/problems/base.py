@@ -1,6 +1,6 @@
 """What every kind of problem shares: the common keys, their checks, and the interface a
 kind implements (its keys, initial state, reference and particle lattice)."""
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 import numpy as np
@@ -9,6 +9,12 @@ from studies.io.errors import InputError
 from studies.io.solution import FIELDS, positions
 
 BOUNDARIES = ("transmissive", "reflective", "periodic")
+# domain = "auto": the particles kept are those that can influence the analysis window by
+# t_end: the window widened by the fastest characteristic speed times t_end, times this
+# factor, plus this many kernel supports. On sod-seed and liu-liu the window's L1 errors
+# change by < 1e-7 relative with these; even 0.6 and no support stays < 4e-4.
+AUTO_MARGIN = 1.05
+AUTO_SUPPORTS = 1
 COMMON = {"name", "description", "kind", "gamma", "domain", "t_end", "window", "boundary", "source", "dim"}
 
 
@@ -35,6 +41,14 @@ class Lattice:
     @property
     def axis_spacing(self):
         return self.spacing if self.dx is None else self.dx
+
+    def subset(self, keep):
+        """The particles where `keep` is true; `full` stays the count of the whole box."""
+        def cut(a):
+            return None if a is None else a[..., keep]
+        return replace(self, x=self.x[keep], spacing=self.spacing[keep], frozen=self.frozen[keep],
+                       mass=self.mass[keep] if np.ndim(self.mass) else self.mass,
+                       transverse=cut(self.transverse), dx=cut(self.dx))
 
 
 def box_lattice(problem, method, rho):
@@ -283,4 +297,4 @@ def common(data, name):
 
 def no_auto_domain(method, why):
     if method["domain"] == "auto":
-        raise InputError(f"domain = 'auto': only for Riemann problems{why}")
+        raise InputError(f"domain = 'auto': only for Riemann problems and Noh's implosion{why}")

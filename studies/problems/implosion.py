@@ -6,11 +6,15 @@ density rho0 (1 + v0 t / r)^(dim - 1). Particles: a cubic lattice over the box d
 with free edges: the gas is cold, so nothing reaches the centre from the edges before the
 material that started there (the window must stay inside domain - v0 t_end)."""
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from sph.engine import H_GROWTH
+from sph.kernels import SUPPORT
 from studies.io.errors import InputError
-from studies.problems.base import Problem, box_lattice, no_auto_domain, number, primitive_dict, table
+from studies.problems.base import (AUTO_MARGIN, AUTO_SUPPORTS, Problem, box_lattice, number, primitive_dict,
+                                   table)
 
 STREAM_KEYS = frozenset({"rho0", "v0", "p0"})
 
@@ -61,5 +65,16 @@ class Implosion(Problem):
         return primitive_dict(rho, v, p, g)
 
     def lattice(self, method):
-        no_auto_domain(method, "")
-        return box_lattice(self, method, self.stream["rho0"])
+        """The box's lattice; with domain = "auto" the ball of the gas that can reach the
+        window by t_end: signals come in at v0 plus the cold gas's sound speed (inside the
+        shock, itself inside the window, nothing leaves for the outside)."""
+        lattice = box_lattice(self, method, self.stream["rho0"])
+        if method["domain"] != "auto":
+            return lattice
+        s = self.stream
+        h = method["h"] or method["eta"] * float(lattice.spacing.max())
+        growth = H_GROWTH if "adaptive-h" in method["terms"] else 1.0
+        speed = s["v0"] + math.sqrt(self.gamma * s["p0"] / s["rho0"])
+        radius = self.window[1] + AUTO_MARGIN * speed * self.t_end + AUTO_SUPPORTS * SUPPORT * growth * h
+        pos = np.vstack([lattice.x[None], lattice.transverse])
+        return lattice.subset(self.coordinate(pos) <= radius)

@@ -12,16 +12,10 @@ from reference import riemann
 from sph.engine import H_GROWTH
 from sph.kernels import SUPPORT
 from studies.io.errors import InputError
-from studies.problems.base import Lattice, Problem, extruded, number, state
+from studies.problems.base import AUTO_MARGIN, AUTO_SUPPORTS, Lattice, Problem, extruded, number, state
 
 # the fewest particles a side of the jump may have
 MIN_PER_SIDE = 8
-# domain = "auto": the particles kept are those that can influence the analysis window by
-# t_end: the window widened by the fastest characteristic speed times t_end, times this
-# factor, plus this many kernel supports. On sod-seed and liu-liu the window's L1 errors
-# change by < 1e-7 relative with these; even 0.6 and no support stays < 4e-4.
-AUTO_MARGIN = 1.05
-AUTO_SUPPORTS = 1
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,5 +1,6 @@
 """domain = "auto" models only the particles that can reach the analysis window by
-t_end: the window's errors must not change (< 0.1% of their value), with fewer particles."""
+t_end: the window's errors must not change (< 0.1% of their value), with fewer particles.
+Noh's implosion in 2D keeps the disc of the gas that falls into the window by t_end."""
 import pytest
 
 from studies.io import norms
@@ -8,9 +9,9 @@ from studies import scenes
 from studies.cli import main
 
 
-@pytest.mark.parametrize("name", ["sod-seed", "liu-liu"])
-def test_trimmed_domain_keeps_the_window_errors(name):
-    problem, method = scenes.method_for(name)
+@pytest.mark.parametrize("name,n", [("sod-seed", None), ("liu-liu", None), ("noh-2d", 50)])
+def test_trimmed_domain_keeps_the_window_errors(name, n):
+    problem, method = scenes.method_for(name, {} if n is None else {"n": n})
     full, _ = particles.run_sph(problem, method, backend="cpu")
     auto, _ = particles.run_sph(problem, dict(method, domain="auto"), backend="cpu")
     ef, ea = norms.errors(full, problem)["L1"], norms.errors(auto, problem)["L1"]
