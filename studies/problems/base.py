@@ -54,13 +54,17 @@ class Lattice:
 def box_lattice(problem, method, rho):
     """About n^dim particles of uniform density rho filling the box domain^dim, the lattice
     of a radial problem in 2D or 3D, its other axes periodic or free as the problem's
-    boundary is periodic or not: n along each axis at the centres of equal cells, or with
+    boundary is periodic or not: n along each axis at the centres of equal cells; with
     lattice = "close-packed" hexagonal rows (2D) or face-centred cubic cells (3D) of about
-    as many particles, whose neighbours sit alike in every direction."""
+    as many particles, whose neighbours sit alike in every direction; with "glass" n^dim
+    particles relaxed from random places (studies.problems.glass, from the method's seed)."""
     a, b = problem.domain
     n, dim = method["n"], problem.dim
     if method["lattice"] == "close-packed":
         pos, dx = (_hexagonal if dim == 2 else _face_centred)(a, b, n)
+    elif method["lattice"] == "glass":
+        from studies.problems.glass import glass
+        pos, dx = glass(a, b, n, dim, method["seed"])[0], (b - a) / n
     else:
         dx = (b - a) / n
         axis = a + (np.arange(n) + 0.5) * dx
@@ -171,7 +175,7 @@ class Problem:
         return e
 
     radial = False  # whether the reference depends on the distance from the origin, not x
-    close_packed = False  # whether lattice = "close-packed" can place its particles (box_lattice)
+    fills_box = False  # whether its particles fill a box (box_lattice): lattice = "close-packed" or "glass"
 
     def coordinate(self, pos):
         """The coordinate the initial state and the reference depend on, of positions

@@ -26,7 +26,7 @@ class Implosion(Problem):
     kind = "implosion"
     KEYS = frozenset({"stream"})
     DIMS = (2, 3)
-    close_packed = True
+    fills_box = True
     radial = True
 
     @classmethod

@@ -26,7 +26,7 @@ class IsentropicVortex(Advected):
     vortex: dict  # strength (beta), vx, vy
 
     kind = "isentropic-vortex"
-    close_packed = True
+    fills_box = True
     KEYS = frozenset({"vortex"})
 
     @classmethod

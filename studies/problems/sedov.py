@@ -30,7 +30,7 @@ class Sedov(Problem):
         return self.dim > 1
 
     @property
-    def close_packed(self):
+    def fills_box(self):
         return self.dim > 1
 
     @classmethod

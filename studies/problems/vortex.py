@@ -25,7 +25,7 @@ class Vortex(Problem):
     kind = "vortex"
     KEYS = frozenset({"vortex"})
     DIMS = (2,)
-    close_packed = True
+    fills_box = True
     radial = True
 
     @classmethod

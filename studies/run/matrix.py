@@ -20,7 +20,7 @@ from studies.report import plots
 from studies import problems, scenes
 from studies.io.errors import InputError, read_toml
 from studies.io.describe import code_version
-from studies.io.solution import FIELDS, make_solution, volumes, write_netcdf
+from studies.io.solution import FIELDS, make_solution, positions, volumes, write_netcdf
 
 STATUSES = ("ok", "large-error", "failed", "skipped")
 MESH = ("godunov", "muscl")
@@ -71,6 +71,10 @@ def parse(data, name="<matrix>"):
         if item["problem"] not in probs or item["method"] not in methods:
             raise InputError(f"skip[{k}]: {item['problem']!r} / {item['method']!r} is not a cell of the matrix")
         skip[(item["problem"], item["method"])] = str(item["why"])
+    for pname, problem in probs.items():
+        for solver in data.get("mesh", []):
+            if problem.dim > 1:
+                skip.setdefault((pname, solver), f"the {solver} solver is 1D; {pname} has dim = {problem.dim}")
     return {"name": name, "problems": probs, "methods": methods,
             "resolution": {p: per.get(p, resolution) for p in probs},
             "bound": {p: float(bounds.get(p, bound)) for p in probs}, "skip": skip,
@@ -88,13 +92,26 @@ def _key(problem, method_name, method, n, code, backend):
 
 
 def extra_metrics(sol, problem):
-    """The problem-specific checks: the pressure of a stationary contact, Noh's plateau."""
+    """The problem-specific checks: the pressure of a contact in equilibrium (the 1D
+    stationary contact, the Saitoh-Makino square), Noh's plateau (planar, or 2D and 3D)."""
     out = {}
     if problem.name == "stationary-contact":
         out["p_uniformity"] = norms.pressure_uniformity(sol, problem.left[2])
+    if problem.kind == "square":
+        out["p_uniformity"] = norms.pressure_uniformity(sol, problem.square["p0"])
     if problem.name == "noh":
         out["noh_plateau_rho"] = norms.noh_plateau(sol, problem)
+    if problem.kind == "implosion":
+        out["noh_plateau_rho"] = norms.implosion_plateau(sol, problem)
     return out
+
+
+def plateau_exact(problem):
+    """Noh's post-shock density, ((gamma + 1) / (gamma - 1))^dim (4 planar for gamma
+    5/3); nan for the other problems."""
+    if problem.name != "noh" and problem.kind != "implosion":
+        return math.nan
+    return ((problem.gamma + 1.0) / (problem.gamma - 1.0)) ** problem.dim
 
 
 def run_case(matrix, pname, mname, backend):
@@ -117,10 +134,10 @@ def run_case(matrix, pname, mname, backend):
                              method=over, wall_s=math.nan, steps=0, status="failed", message=str(err))
     errs = norms.errors(sol, problem)
     lo, hi = problem.window
-    x = sol["x"].values
+    x, _ = problem.profile(sol, cut=False)  # the distance from the centre for a radial problem
     inside = (x >= lo) & (x <= hi)
-    scale = float(np.sum(problem.exact(x[inside], sol.attrs["t"])["rho"] * volumes(sol)[inside])
-                  / np.sum(volumes(sol)[inside]))
+    exact = problem.exact_at(positions(sol)[:, inside], sol.attrs["t"])["rho"]
+    scale = float(np.sum(exact * volumes(sol)[inside]) / np.sum(volumes(sol)[inside]))
     rel = errs["L1"]["rho"] / scale
     status = "ok" if rel <= matrix["bound"][pname] else "large-error"
     sol.attrs.update(status=status, message="", L1_rho=errs["L1"]["rho"], rel_L1_rho=rel,
@@ -170,6 +187,7 @@ def run(matrix, out, backend="auto"):
     data["message"] = (("problem", "method"), message.astype(str))
     data["bound"] = ("problem", np.array([matrix["bound"][p] for p in pnames]))
     data["resolution"] = ("problem", np.array([matrix["resolution"][p] for p in pnames]))
+    data["plateau_exact"] = ("problem", np.array([plateau_exact(matrix["problems"][p]) for p in pnames]))
     ds = xr.Dataset(data, coords={"problem": pnames, "method": mnames},
                     attrs={"matrix": matrix["name"], "description": matrix["description"],
                            "code_version": code, "backend": backend,
@@ -195,12 +213,13 @@ def table(ds):
         lines.append(f"{str(p):20s} " + " ".join(f"{c:>{width}s}" for c in cells))
     lines.append("relative L1(rho); '!' above the problem's bound; FAILED: stopped with a named error; "
                  "SKIPPED: not run, for the reason given")
-    for metric, label in (("p_uniformity", "max |p/p0 - 1|"), ("noh_plateau_rho", "plateau rho (exact 4)")):
+    for metric, label in (("p_uniformity", "max |p/p0 - 1|"), ("noh_plateau_rho", "plateau rho")):
         for i, p in enumerate(ds.problem.values):
             row = ds[metric].values[i]
             if np.isfinite(row).any():
                 cells = " ".join(f"{v:>{width}.2e}" if np.isfinite(v) else f"{'-':>{width}s}" for v in row)
-                lines.append(f"{label:20s} {cells}  ({p})")
+                exact = f", exact {float(ds.plateau_exact.values[i]):g}" if metric == "noh_plateau_rho" else ""
+                lines.append(f"{label:20s} {cells}  ({p}{exact})")
     for i, p in enumerate(ds.problem.values):
         for j, m in enumerate(methods):
             if str(ds.status.values[i, j]) in ("failed", "skipped"):

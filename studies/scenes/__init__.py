@@ -26,9 +26,9 @@ DEFAULTS = {"n": 400, "h": None, "eta": 4.0 / 3.0, "kernel": "cubic", "boundary"
             "terms": ["summation-density", "momentum", "energy", "monaghan-viscosity"],
             "alpha": 1.0, "beta": 1.0, "eps": 0.01, "cfl": 0.3, "cfl_force": 0.25, "alpha_u": 1.0,
             "delta": 0.1, "alpha_min": 0.1, "switch_sigma": 0.1, "domain": "full", "precision": "float64",
-            "lattice": "seed"}
+            "lattice": "seed", "seed": 0}
 DOMAINS = ("full", "auto")
-LATTICES = ("seed", "centred", "close-packed")
+LATTICES = ("seed", "centred", "close-packed", "glass")
 SCENE_BOUNDARIES = ("free", "buffer", "periodic", "walls")
 _FROM_PROBLEM = {"transmissive": "buffer", "periodic": "periodic", "reflective": "walls"}
 
@@ -60,9 +60,9 @@ def method_for(name, overrides=None):
     if method["boundary"] is None:
         method["boundary"] = _FROM_PROBLEM[problem.boundary]
     _check(method)
-    if method["lattice"] == "close-packed" and not problem.close_packed:
-        raise InputError(f"lattice = 'close-packed': a 2D or 3D lattice filling a box, which {problem.name} "
-                         f"(kind {problem.kind}, dim = {problem.dim}) does not take")
+    if method["lattice"] in ("close-packed", "glass") and not problem.fills_box:
+        raise InputError(f"lattice = {method['lattice']!r}: a 2D or 3D lattice filling a box, which "
+                         f"{problem.name} (kind {problem.kind}, dim = {problem.dim}) does not take")
     return problem, method
 
 
@@ -73,12 +73,14 @@ _THROUGH = {"alpha_u": "artificial-conductivity", "delta": "density-diffusion",
 
 
 def effective(method):
-    """The method as it acts: without the coefficients of terms it does not have, and
-    without eta where h is given and not adaptive."""
+    """The method as it acts: without the coefficients of terms it does not have, without
+    eta where h is given and not adaptive, and without the seed but for a glass."""
     terms = set(method["terms"])
     out = {k: v for k, v in method.items() if _THROUGH.get(k, "") in terms or k not in _THROUGH}
     if method.get("h") is not None and "adaptive-h" not in terms:
         out.pop("eta", None)
+    if method.get("lattice") != "glass":
+        out.pop("seed", None)
     return out
 
 
@@ -113,7 +115,7 @@ def parse_set(pairs):
             out[key] = text
         else:
             try:
-                out[key] = int(text) if key == "n" else float(text)
+                out[key] = int(text) if key in ("n", "seed") else float(text)
             except ValueError:
                 raise InputError(f"{key} = {text!r}: must be a number") from None
     return out
@@ -123,6 +125,9 @@ def _check(method):
     n = method["n"]
     if isinstance(n, bool) or not isinstance(n, int) or n < 2:
         raise InputError(f"n = {n!r}: must be an integer >= 2")
+    seed = method["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"seed = {seed!r}: must be an integer >= 0")
     if method["h"] is not None and not (isinstance(method["h"], (int, float)) and method["h"] > 0):
         raise InputError(f"h = {method['h']!r}: must be > 0")
     if not (isinstance(method["eta"], (int, float)) and method["eta"] > 0):

@@ -77,3 +77,26 @@ def test_figure_and_table(result, tmp_path):
 def test_bad_matrix_input_is_named(data, match):
     with pytest.raises(InputError, match=match):
         matrix.parse(data)
+
+
+def test_a_2d_matrix_takes_radial_problems_and_skips_the_1d_mesh_solvers(tmp_path):
+    """sedov-2d, the Gresho vortex and the square under the sedov-2d scene's terms (its
+    compile): the relative L1 divides by the mean exact density over the window, which is
+    rho0 = 1 for both radial problems (the vortex is uniform; the blast has swept the
+    disc's mass into its shell, and the disc r <= 0.45 holds it all), so it equals L1
+    to the exact solution's sampling at the particles; the square's pressure check is
+    there; the 1D mesh solver is skipped by name."""
+    spec = matrix.parse({"problems": ["sedov-2d", "gresho", "square"], "resolution": 32,
+                         "resolution_for": {"gresho": 16, "square": 16}, "mesh": ["muscl"],
+                         "variants": {"conductivity": {"terms": [
+                             "summation-density", "momentum", "energy", "monaghan-viscosity",
+                             "artificial-conductivity"]}}}, name="m2d")
+    ds, _ = matrix.run(spec, tmp_path, backend="cpu")
+    cell = lambda p, m: ds.sel({"problem": p, "method": m})
+    for p in ("sedov-2d", "gresho"):
+        c = cell(p, "conductivity")
+        assert str(c.status.values) != "failed"
+        assert float(c.rel_L1_rho) == pytest.approx(float(c.L1_rho), rel=0.02), p
+    assert float(cell("square", "conductivity").p_uniformity) > 1e-2  # standard SPH's surface tension
+    assert {str(s) for s in ds.status.sel({"method": "muscl"}).values} == {"skipped"}
+    assert "1D" in str(cell("square", "muscl").message.values)

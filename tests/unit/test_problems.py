@@ -107,5 +107,27 @@ def test_a_close_packed_lattice_has_its_neighbours_alike_in_every_direction(name
 def test_a_close_packed_lattice_is_refused_where_it_cannot_place_the_particles():
     from studies import scenes
     for name in ("sod", "square"):
-        with pytest.raises(InputError, match="lattice = 'close-packed'"):
-            scenes.method_for(name, {"lattice": "close-packed"})
+        for lattice in ("close-packed", "glass"):
+            with pytest.raises(InputError, match=f"lattice = '{lattice}'"):
+                scenes.method_for(name, {"lattice": lattice})
+
+
+def test_a_glass_is_even_disordered_and_reproducible_from_its_seed():
+    """n^2 particles from random places, shifted until the kernel sum of their volumes
+    varies by under 1% (GLASS_SPREAD); no two closer than half a spacing (a plain
+    spline's slope lets pairs clump at a fifth); the same seed gives the same glass."""
+    from studies import scenes
+    from studies.problems.glass import GLASS_SPREAD, spread
+    problem, method = scenes.method_for("gresho", {"n": 24, "lattice": "glass", "seed": 3})
+    scene = scenes.build(problem, method)
+    a, b = problem.domain
+    spacing = (b - a) / 24
+    assert scene.n == 24 * 24 and np.all((scene.pos >= a) & (scene.pos < b))
+    assert spread(scene.pos.T - a, b - a, spacing) < GLASS_SPREAD
+    assert _neighbour_distances(scene.pos, b - a, 1).min() > 0.5 * spacing
+    again = scenes.build(*scenes.method_for("gresho", {"n": 24, "lattice": "glass", "seed": 3}))
+    other = scenes.build(*scenes.method_for("gresho", {"n": 24, "lattice": "glass", "seed": 4}))
+    assert np.array_equal(again.pos, scene.pos) and not np.allclose(other.pos, scene.pos)
+    # not a lattice: the nearest-neighbour distances spread out
+    nearest = _neighbour_distances(scene.pos, b - a, 1)
+    assert nearest.std() > 0.05 * nearest.mean()
