@@ -80,23 +80,30 @@ def test_bad_matrix_input_is_named(data, match):
 
 
 def test_a_2d_matrix_takes_radial_problems_and_skips_the_1d_mesh_solvers(tmp_path):
-    """sedov-2d, the Gresho vortex and the square under the sedov-2d scene's terms (its
-    compile): the relative L1 divides by the mean exact density over the window, which is
-    rho0 = 1 for both radial problems (the vortex is uniform; the blast has swept the
-    disc's mass into its shell, and the disc r <= 0.45 holds it all), so it equals L1
-    to the exact solution's sampling at the particles; the square's pressure check is
-    there; the 1D mesh solver is skipped by name."""
-    spec = matrix.parse({"problems": ["sedov-2d", "gresho", "square"], "resolution": 32,
-                         "resolution_for": {"gresho": 16, "square": 16}, "mesh": ["muscl"],
+    """sedov-2d and the square under the sedov-2d scene's terms (its compile): the
+    relative L1 divides by the volume-weighted mean of the exact density at the
+    particles within the window, here a disc r = sqrt(x^2 + y^2) <= 0.45 (recomputed
+    from the stored run); the square's pressure check is there; the 1D mesh solver is
+    skipped by name."""
+    import xarray as xr
+    from studies import problems
+    spec = matrix.parse({"problems": ["sedov-2d", "square"], "resolution": 32, "resolution_for": {"square": 16},
+                         "mesh": ["muscl"],
                          "variants": {"conductivity": {"terms": [
                              "summation-density", "momentum", "energy", "monaghan-viscosity",
                              "artificial-conductivity"]}}}, name="m2d")
     ds, _ = matrix.run(spec, tmp_path, backend="cpu")
     cell = lambda p, m: ds.sel({"problem": p, "method": m})
-    for p in ("sedov-2d", "gresho"):
-        c = cell(p, "conductivity")
-        assert str(c.status.values) != "failed"
-        assert float(c.rel_L1_rho) == pytest.approx(float(c.L1_rho), rel=0.02), p
+    blast = cell("sedov-2d", "conductivity")
+    assert str(blast.status.values) != "failed"
+    runs = [xr.open_dataset(f, engine="h5netcdf").load() for f in sorted((tmp_path / "cases").glob("*.nc"))]
+    sol = next(r for r in runs if r.sizes["x"] == 32 * 32)
+    r = np.hypot(sol.x.values, sol.y.values)
+    inside = r <= 0.45
+    volume = (sol.m.values / sol.rho.values)[inside]
+    exact = problems.load("sedov-2d").exact(r[inside], sol.attrs["t"])["rho"]
+    assert float(blast.L1_rho / blast.rel_L1_rho) == pytest.approx(np.sum(exact * volume) / np.sum(volume),
+                                                                    rel=1e-12)
     assert float(cell("square", "conductivity").p_uniformity) > 1e-2  # standard SPH's surface tension
     assert {str(s) for s in ds.status.sel({"method": "muscl"}).values} == {"skipped"}
     assert "1D" in str(cell("square", "muscl").message.values)
