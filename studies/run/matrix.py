@@ -258,7 +258,9 @@ def plot(ds, path):
     ax.set_title("Stability matrix: relative L1(rho) over the window; rows: problem (resolution; bound)",
                  fontsize=9)
     keys = ["within the bound", "above the bound", "stopped with a named failure", "not run"]
-    ax.legend([Patch(facecolor=c) for c in colours], keys, loc="upper center", bbox_to_anchor=(0.5, -0.2),
+    # below the rotated method names, which take some 1.6 inches whatever the rows' count
+    below = -1.6 / (0.55 * np_)
+    ax.legend([Patch(facecolor=c) for c in colours], keys, loc="upper center", bbox_to_anchor=(0.5, below),
               ncol=4, fontsize=8, frameon=False,
               title="cell: L1(rho) / mean exact rho in the window, or why the run stopped: 'bad rho', 'bad e'\n"
                     "a non-finite or non-positive density or energy, 'dt collapsed' a vanishing time step",
