@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
-# The next card batch in two calls of under 600 s each, most wanted first (`card_batch.sh 0`:
-# the most wanted of both in ~350 s, for a short lease): `card_batch.sh 1`
-# (CUDA against the CPU twin, the pair-loop changes' step split), then `card_batch.sh 2`
-# (the grid loop and its candidates, ncu, classic Sod). Each step has its own timeout, so
-# a short lease still brings back the first ones; SPLIT_N=1e7 shortens part 1. Run from
-# the repo root; packs what it writes in $OUT/batch.tgz. Three copies go along, made beforehand and named in the run's carry with ".whl"
-# (the h5netcdf wheel: pip download --no-deps -d .whl h5netcdf; part 0 needs only .whl and .base):
+# Card batches, each part one call of under 600 s, each step under its own timeout so a
+# short lease still brings back the first ones; run from the repo root; each packs what it
+# writes in $OUT/batch.tgz. Most wanted now, for the 2D/3D work: part 6 (the current
+# search against .base and CUDA against its CPU twin on 2D/3D scenes, ~200 s), then 3
+# (Sedov 3D and Noh 2D/3D at the issue's sizes, ~350 s), 5 (the Sedov 3D study, ~270 s),
+# 4 (the radial problems with adaptive h). The 1D performance parts: 0 (the most wanted of
+# 1 and 2 in ~350 s), 1 (CUDA against the CPU twin, the step split; SPLIT_N=1e7 shortens
+# it), 2 (the grid loop and its candidates, ncu, classic Sod).
+# Copies that go along, made beforehand and named in the run's carry with ".whl" (the
+# h5netcdf wheel: pip download --no-deps -d .whl h5netcdf; parts 3-5 need only .whl):
+#   .base  the tree to compare with (part 6: the tree of the parts 3-5 runs, 03914d0, with
+#          probes/ copied in; part 0/1: main before the one-record step plan, 8c46b5b):
+#          rm -rf .base && mkdir .base && git archive REV sph studies reference | tar -x -C .base
 #   .next  the candidate, branch warp-sync (it never landed: a fresh clone lacks it, and
-#          part 2's two .next steps fail until it is remade):
-#          rm -rf .next && mkdir .next && git archive warp-sync sph studies reference | tar -x -C .next
+#          part 2's two .next steps fail until it is remade), the same way
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
-#   .base  main before the one-record step plan (8c46b5b), the same way (each copy needs
-#          reference/ beside sph/ and studies/: git archive REV sph studies reference)
 # The 256-thread grid loop is made here, from this tree.
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
 export PYTHONPATH=/tmp/site:.
