@@ -1,4 +1,6 @@
 """The problem catalog loads, and bad problem data is rejected naming the field."""
+import math
+
 import numpy as np
 import pytest
 
@@ -131,3 +133,17 @@ def test_a_glass_is_even_disordered_and_reproducible_from_its_seed():
     # not a lattice: the nearest-neighbour distances spread out
     nearest = _neighbour_distances(scene.pos, b - a, 1)
     assert nearest.std() > 0.05 * nearest.mean()
+
+
+def test_noh_auto_domain_keeps_the_disc_that_reaches_the_window():
+    """domain = "auto" on noh-2d: the particles within r = 0.35 + 1.05 (v0 + c0) t_end +
+    one support of the centre, c0 = sqrt(gamma p0 / rho0) the cold gas's sound speed;
+    the run's window errors are unchanged (tests/verification/test_domain_auto.py)."""
+    from studies import scenes
+    problem, method = scenes.method_for("noh-2d", {"n": 50})
+    full = scenes.build(problem, method)
+    auto = scenes.build(problem, dict(method, domain="auto"))
+    radius = 0.35 + 1.05 * (1.0 + math.sqrt(5.0 / 3.0 * 1e-6)) * 0.6 + 2.0 * (4.0 / 3.0) * (2.0 / 50)
+    inside = np.hypot(*full.pos) <= radius
+    assert auto.n == inside.sum() < 0.9 * full.n and auto.full_domain_particles == full.n
+    assert np.array_equal(auto.pos, full.pos[:, inside]) and auto.boundary == "free"

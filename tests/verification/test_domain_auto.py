@@ -9,7 +9,8 @@ from studies import scenes
 from studies.cli import main
 
 
-@pytest.mark.parametrize("name,n", [("sod-seed", None), ("liu-liu", None), ("noh-2d", 50)])
+@pytest.mark.parametrize("name,n", [("sod-seed", None), ("liu-liu", None),
+                                    pytest.param("noh-2d", 50, marks=pytest.mark.slow)])  # a compile of its own: 33 s
 def test_trimmed_domain_keeps_the_window_errors(name, n):
     problem, method = scenes.method_for(name, {} if n is None else {"n": n})
     full, _ = particles.run_sph(problem, method, backend="cpu")
