@@ -43,6 +43,11 @@ def report_solution(sol, problem, args, label):
     errs = norms.errors(sol, problem)
     print(f"{problem.name}: {label}, steps={sol.attrs['steps']}, time loop {sol.attrs['wall_s']:.4f} s")
     print(norms.format_l1(errs, problem.window))
+    summary = norms.radial_summary(sol, problem)
+    if summary:
+        print(summary)
+    if "energy_drift" in sol.attrs:
+        print(f"energy drift {sol.attrs['energy_drift']:.3e}")
     if args.plot:
         from studies.report import plots
         path = plots.profiles({label: plots.solution_profile(sol, problem)}, problem, sol.attrs["t"],

@@ -104,6 +104,21 @@ def blast_front(solution, problem):
     return float(centres[k - 1] + frac * (centres[k] - centres[k - 1])), float(mean[peak])
 
 
+def radial_summary(solution, problem):
+    """One line on a 2D or 3D blast's front or an implosion's plateau against the exact
+    values, or None for other problems."""
+    if problem.kind == "sedov" and problem.dim > 1:
+        from reference import sedov
+        b = problem.blast
+        exact = sedov.shock_radius(solution.attrs["t"], b["energy"], b["rho0"], problem.gamma, nu=problem.dim)
+        front, peak = blast_front(solution, problem)
+        return f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%), peak rho {peak:.4g}"
+    if problem.kind == "implosion":
+        exact = ((problem.gamma + 1.0) / (problem.gamma - 1.0)) ** problem.dim
+        return f"post-shock plateau rho = {implosion_plateau(solution, problem):.4g} (exact {exact:g})"
+    return None
+
+
 def implosion_plateau(solution, problem):
     """Mean density of the particles between a quarter and three quarters of the way from
     the centre to Noh's shock in 2D or 3D: the post-shock plateau outside the wall-heating
