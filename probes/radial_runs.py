@@ -13,27 +13,24 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 
 def measures(sol, problem):
     from studies.io import norms
+    from studies.problems.implosion import post_shock_density
     out = {"L1": norms.errors(sol, problem)["L1"]}
     if problem.kind == "sedov":
         front, peak = norms.blast_front(sol, problem)
         out.update(front=front, peak_rho=peak)
     if problem.kind == "implosion":
         out.update(plateau_rho=norms.implosion_plateau(sol, problem),
-                   exact_plateau=((problem.gamma + 1) / (problem.gamma - 1)) ** problem.dim)
+                   exact_plateau=post_shock_density(problem.gamma, problem.dim, problem.stream["rho0"]))
     return out
 
 
-def thinned(sol, keep, seed=0):
-    n = sol.sizes["x"]
-    if n <= keep:
-        return sol
-    pick = np.sort(np.random.default_rng(seed).choice(n, keep, replace=False))
-    return sol.isel(x=pick).assign_attrs(thinned_from=int(n))
+def thinned(sol, keep):
+    from studies.io.solution import sample
+    pick = sample(sol.sizes["x"], keep)
+    return sol if pick is None else sol.isel(x=pick).assign_attrs(thinned_from=int(sol.sizes["x"]))
 
 
 def main(argv=None):

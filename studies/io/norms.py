@@ -114,7 +114,8 @@ def radial_summary(solution, problem):
         front, peak = blast_front(solution, problem)
         return f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%), peak rho {peak:.4g}"
     if problem.kind == "implosion":
-        exact = ((problem.gamma + 1.0) / (problem.gamma - 1.0)) ** problem.dim
+        from studies.problems.implosion import post_shock_density
+        exact = post_shock_density(problem.gamma, problem.dim, problem.stream["rho0"])
         return f"post-shock plateau rho = {implosion_plateau(solution, problem):.4g} (exact {exact:g})"
     return None
 

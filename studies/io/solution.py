@@ -22,6 +22,14 @@ def make_solution(x, fields, *, t, solver, method, wall_s, steps, **attrs):
     return xr.Dataset(data, coords={"x": np.asarray(x, dtype=np.float64)[order]}, attrs=meta)
 
 
+def sample(count, keep, seed=0):
+    """Sorted indices of `keep` of `count` points drawn at random from a fixed seed (a
+    profile or a Solution too large to keep whole), or None where all fit."""
+    if count <= keep:
+        return None
+    return np.sort(np.random.default_rng(seed).choice(count, keep, replace=False))
+
+
 def positions(solution):
     """The points' positions (dim, N): x, and y, z where the solution has them."""
     return np.array([solution[a].values for a in "xyz" if a in solution])

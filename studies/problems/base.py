@@ -64,7 +64,7 @@ def box_lattice(problem, method, rho):
         pos, dx = (_hexagonal if dim == 2 else _face_centred)(a, b, n)
     elif method["lattice"] == "glass":
         from studies.problems.glass import glass
-        pos, dx = glass(a, b, n, dim, method["seed"])[0], (b - a) / n
+        pos, dx = glass(a, b, n, dim, method["seed"]), (b - a) / n
     else:
         dx = (b - a) / n
         axis = a + (np.arange(n) + 0.5) * dx

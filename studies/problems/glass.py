@@ -44,7 +44,7 @@ def spread(pos, period, spacing):
 
 
 def glass(a, b, n, dim, seed):
-    """(positions (dim, n^dim) in [a, b)^dim, iterations taken)."""
+    """Positions (dim, n^dim) in [a, b)^dim."""
     period = b - a
     count = n**dim
     spacing = period / n
@@ -52,7 +52,7 @@ def glass(a, b, n, dim, seed):
     pos = np.random.default_rng(seed).random((count, dim)) * period
     for k in range(GLASS_ITERATIONS):
         if k % 10 == 0 and spread(pos, period, spacing) < GLASS_SPREAD:
-            return pos.T + a, k
+            return pos.T + a
         pairs, d, r = _pairs(pos, period, 2.0 * h)
         g = SIGMA[dim] / h ** (dim + 1) * spacing**dim * _slope(r / h) / np.maximum(r, 1e-300)
         grad = np.zeros_like(pos)
@@ -62,4 +62,4 @@ def glass(a, b, n, dim, seed):
         size = np.sqrt(np.sum(step * step, axis=1))
         step *= np.minimum(1.0, CAP * spacing / np.maximum(size, 1e-300))[:, None]
         pos = (pos + step) % period
-    return pos.T + a, GLASS_ITERATIONS
+    return pos.T + a

@@ -2,7 +2,7 @@
 speed v0 meets itself there; a shock leaves the centre at (gamma - 1) v0 / 2. Reference:
 Noh's exact solution (J. Comput. Phys. 72, 1987): inside the shock the gas is at rest at
 rho0 ((gamma + 1) / (gamma - 1))^dim and e = v0^2 / 2; outside it still falls in, its
-density rho0 (1 + v0 t / r)^(dim - 1). Particles: a cubic lattice over the box domain^dim
+density rho0 (1 + v0 t / r)^(dim - 1). Particles: the box domain^dim filled (box_lattice)
 with free edges: the gas is cold, so nothing reaches the centre from the edges before the
 material that started there (the window must stay inside domain - v0 t_end)."""
 from dataclasses import dataclass
@@ -17,6 +17,12 @@ from studies.problems.base import (AUTO_MARGIN, AUTO_SUPPORTS, Problem, box_latt
                                    table)
 
 STREAM_KEYS = frozenset({"rho0", "v0", "p0"})
+
+
+def post_shock_density(gamma, dim, rho0=1.0):
+    """Noh's density behind the shock: rho0 ((gamma + 1) / (gamma - 1))^dim, 4, 16 and 64
+    for gamma 5/3 (dim = 1 the planar problem)."""
+    return rho0 * ((gamma + 1.0) / (gamma - 1.0)) ** dim
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,7 +64,7 @@ class Implosion(Problem):
         r = np.asarray(r, dtype=np.float64)
         inside = r < self.shock_radius(t)
         with np.errstate(divide="ignore"):
-            rho = np.where(inside, s["rho0"] * ((g + 1.0) / (g - 1.0)) ** self.dim,
+            rho = np.where(inside, post_shock_density(g, self.dim, s["rho0"]),
                            s["rho0"] * (1.0 + s["v0"] * t / r) ** (self.dim - 1))
         v = np.where(inside, 0.0, -s["v0"])
         p = np.where(inside, (g - 1.0) * rho * 0.5 * s["v0"] ** 2, s["p0"])

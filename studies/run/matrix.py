@@ -109,9 +109,10 @@ def extra_metrics(sol, problem):
 def plateau_exact(problem):
     """Noh's post-shock density, ((gamma + 1) / (gamma - 1))^dim (4 planar for gamma
     5/3); nan for the other problems."""
+    from studies.problems.implosion import post_shock_density
     if problem.name != "noh" and problem.kind != "implosion":
         return math.nan
-    return ((problem.gamma + 1.0) / (problem.gamma - 1.0)) ** problem.dim
+    return post_shock_density(problem.gamma, problem.dim)
 
 
 def run_case(matrix, pname, mname, backend):

@@ -18,7 +18,7 @@ from studies.run import mesh, particles, study as S
 from studies.io import norms
 from studies import scenes
 from studies.io.describe import code_version
-from studies.io.solution import FIELDS, make_solution, volumes, write_netcdf
+from studies.io.solution import FIELDS, make_solution, sample, volumes, write_netcdf
 
 PROFILE_POINTS = 40000  # a 3D case's profile beyond this is a sample: 128^3 whole is 80 MB
 SHORT_S = 1.0  # cases whose time loop is shorter than this are timed as a median of repeats
@@ -221,8 +221,8 @@ def assemble(study, keys, store, backend):
             devices.add(sol.attrs["device"])
         coordinate, fields = study.problem.profile(sol)  # distances and radial v for a radial problem; a cut
         total[index] = coordinate.size
-        if coordinate.size > PROFILE_POINTS:
-            pick = np.sort(np.random.default_rng(0).choice(coordinate.size, PROFILE_POINTS, replace=False))
+        pick = sample(coordinate.size, PROFILE_POINTS)
+        if pick is not None:
             coordinate, fields = coordinate[pick], {q: a[pick] for q, a in fields.items()}
         start[index], count[index] = offset, coordinate.size
         offset += coordinate.size

@@ -106,7 +106,7 @@ def test_a_close_packed_lattice_has_its_neighbours_alike_in_every_direction(name
     assert np.abs(scene.pos.mean(axis=1)).max() < 1e-12  # centred on the origin like the problem
 
 
-def test_a_close_packed_lattice_is_refused_where_it_cannot_place_the_particles():
+def test_a_box_filling_lattice_is_refused_where_it_cannot_place_the_particles():
     from studies import scenes
     for name in ("sod", "square"):
         for lattice in ("close-packed", "glass"):
