@@ -42,7 +42,7 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     adaptive = "adaptive-h" in terms
     pressure_energy = "pressure-energy" in terms
     modes = tuple(BOUNDARY_MODES[b] for b in boundaries)
-    search = make_search(dim, reach, wrap_mask(modes))
+    search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
     edges = make_boundary(dim, modes)
     density_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)
     h_cap, after_drift, cell_of = search.h_cap, edges.after_drift, search.cell_of
@@ -87,7 +87,7 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             hi = s.h[i] if active else 1.0
             rs, drs, ys, dys = sums(active, i, hi, lane, t, buf, s)
             if adaptive:
-                cap = h_cap(s.grid_f)
+                cap = h_cap(i, s)
                 busy = active
                 for _ in range(H_ITERATIONS):
                     if busy:

@@ -14,6 +14,7 @@ from sph.bodies import make_bodies
 from sph.boundaries import BOUNDARY_MODES, TRANSVERSE
 from sph.pairs import PAR
 from sph.kernels import KERNELS, SUPPORT
+from sph.neighbours import LEVELS_MAX
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
@@ -174,6 +175,11 @@ H_GROWTH = 2.0
 # support there, the fastest of one to four on the CPU (docs/performance.md).
 REACH = 4
 REACH_ND = 2
+# adaptive h searches a grid of levels (sph.neighbours), each finer one with cells half as
+# wide, as many as keep the cells of all levels within this many per particle: in 3D a
+# level has eight times the cells of the one above it, and Noh's h shrinks four-fold, two
+# levels below the first
+LEVEL_CELLS = 8
 
 
 def reach_of(scene):
@@ -181,9 +187,10 @@ def reach_of(scene):
 
 
 def _grid(scene):
-    """Cell grid over the particles' box with `reach_of` cells to the kernel support.
-    Particles that later leave the box are clamped into its edge cells, which keeps
-    every pair within reach (see bodies.coord)."""
+    """Cell grid over the particles' box with `reach_of` cells to the kernel support,
+    and with adaptive h its finer levels (LEVEL_CELLS); returns grid_f, grid_i and the
+    number of cells of all levels. Particles that later leave the box are clamped into
+    its edge cells, which keeps every pair within reach (see neighbours.coord)."""
     dim = scene.dim
     support = SUPPORT * float(np.max(scene.h)) * (H_GROWTH if "adaptive-h" in scene.terms else 1.0)
     reach = reach_of(scene)
@@ -217,7 +224,15 @@ def _grid(scene):
     open_ends = 1.0 if scene.boundary == "open" else 0.0
     walls = np.array(bounds, dtype=float).T
     grid_f = np.concatenate([lo, inv, period, walls[0], walls[1], [open_ends]])
-    return grid_f, np.concatenate([ncell, stride]), int(np.prod(ncell))
+    cells = int(np.prod(ncell))
+    levels = 1
+    if "adaptive-h" in scene.terms:
+        while levels < LEVELS_MAX and cells << (dim * levels) <= LEVEL_CELLS * scene.n:
+            levels += 1
+    offsets = np.zeros(LEVELS_MAX + 1, dtype=np.int64)
+    offsets[1:levels + 1] = np.cumsum([cells << (dim * level) for level in range(levels)])
+    offsets[levels + 1:] = offsets[levels]
+    return grid_f, np.concatenate([ncell, stride, [levels], offsets]), int(offsets[levels])
 
 
 def initial_state(scene):

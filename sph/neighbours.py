@@ -3,7 +3,18 @@ search for its neighbours visits.
 
 Particles are sorted by cell before each density pass, so a cell's particles are
 contiguous. `grid_f` holds [lo_0.., inv_cell_0.., period_0.., wall_lo_0.., wall_hi_0.., open];
-`grid_i` holds [ncell_0.., stride_0..]. The grid has `reach` cells to a kernel support."""
+`grid_i` holds [ncell_0.., stride_0.., levels, offset_0 .. offset_LEVELS_MAX]. The grid
+has `reach` cells to the support of the largest h it holds.
+
+A levelled search (adaptive h, where h may vary by orders of magnitude) has `levels`
+grids over the same box, level l with cells 2^-l the size of level 0's, so that they
+nest. A particle goes to the finest level whose cells hold LEVEL_SLACK times its support
+in `reach` cells (its h may grow by that factor within a step before the search caps it);
+level l's cells are numbered from offset_l on, after the coarser levels', so the one sort
+by key groups the particles by level and, within a level, by cell. A particle of level
+li finds its neighbours of level L within reach cells of L when L is coarser or its own,
+and within reach 2^(L - li) cells when L is finer: either way within the larger of the two
+supports, the extent every pair sum needs (sph.pairs). Empty levels cost nothing."""
 import math
 from types import SimpleNamespace
 
@@ -13,45 +24,109 @@ from sph.kernels import SUPPORT
 
 body = numba.njit(error_model="numpy")  # IEEE arithmetic, as in the CUDA kernels (sph.bodies)
 
+LEVELS_MAX = 16
+LEVEL_SLACK = 1.1
 
-def make_search(dim, reach, wrap):
+
+def level_slots(dim):
+    """Where grid_i holds the level count and the first level's cell offset."""
+    return 2 * dim, 2 * dim + 1
+
+
+def make_search(dim, reach, wrap, levelled=False):
     """The search functions for a grid of `reach` cells to a support in `dim` dimensions,
-    periodic along the axes whose bits are set in `wrap` (sph.boundaries.wrap_mask)."""
-    side = 2 * reach + 1  # cells a neighbour search visits along each axis
+    periodic along the axes whose bits are set in `wrap` (sph.boundaries.wrap_mask), over
+    the levels of grid_i when `levelled` (else over one level, as fast as before levels)."""
     periodic = wrap & 1
     # axis 0 has stride 1, so the cells a search visits along it are one run of slots (the
     # particles are sorted by cell), in two or three pieces where the search wraps round
     # axis 0; a search visits one such run for each row of cells across the other axes
     pieces = 3 if periodic else 1
-    segments = side ** (dim - 1) * pieces
+    nlevels, offsets = level_slots(dim)
 
     @numba.njit(inline="always")
-    def coord(x, k, grid_f, grid_i):
-        c = int(math.floor((x - grid_f[k]) * grid_f[dim + k]))
-        return min(max(c, 0), grid_i[k] - 1)
+    def coord(x, k, level, grid_f, grid_i):
+        c = int(math.floor((x - grid_f[k]) * (grid_f[dim + k] * float(1 << level))))
+        return min(max(c, 0), (grid_i[k] << level) - 1)
+
+    @numba.njit(inline="always")
+    def cap0(grid_f):
+        """The largest h whose support fits `reach` cells of level 0."""
+        cap = reach / (SUPPORT * grid_f[dim])
+        for k in range(1, dim):
+            cap = min(cap, reach / (SUPPORT * grid_f[dim + k]))
+        return cap
+
+    @numba.njit(inline="always")
+    def levels(s):
+        return s.grid_i[nlevels] if levelled else 1
+
+    @numba.njit(inline="always")
+    def level_for(i, s):
+        """The level particle i's present h puts it in."""
+        if not levelled:
+            return 0
+        cap = 0.5 * cap0(s.grid_f)
+        level = 0
+        while level + 1 < s.grid_i[nlevels] and LEVEL_SLACK * s.h[i] <= cap:
+            level += 1
+            cap *= 0.5
+        return level
 
     @body
     def cell_of(i, s):
-        lin = 0
+        level = level_for(i, s)
+        lin = s.grid_i[offsets + level] if levelled else 0
         for k in range(dim):
-            lin += coord(s.pos[k, i], k, s.grid_f, s.grid_i) * s.grid_i[dim + k]
+            lin += coord(s.pos[k, i], k, level, s.grid_f, s.grid_i) * (s.grid_i[dim + k] << (level * k))
         return lin
 
     @numba.njit(inline="always")
-    def row_base(i, row, s):
-        """Linear index of the axis-0 origin of the row-th of the side^(dim-1) rows of cells
-        around particle i, or -1 where the row lies outside a non-periodic axis."""
-        base = 0
+    def level_of(i, s):
+        """The level of the particle in slot i since the last sort (its level's slots
+        start at the first slot of its first cell)."""
+        level = 0
+        if levelled:
+            for other in range(1, s.grid_i[nlevels]):
+                if numba.int64(i) >= s.cell_start[s.grid_i[offsets + other]]:
+                    level = other
+        return level
+
+    @numba.njit(inline="always")
+    def h_cap(i, s):
+        """The largest h of particle i whose support its level's search covers."""
+        return cap0(s.grid_f) / float(1 << level_of(i, s))
+
+    @numba.njit(inline="always")
+    def reach_at(li, level):
+        return reach if level <= li else reach << (level - li)
+
+    @numba.njit(inline="always")
+    def segments(i, li, level, s):
+        """How many runs of slots a search from particle i (of level li) visits in `level`."""
+        if levelled:
+            first, last = s.grid_i[offsets + level], s.grid_i[offsets + level + 1] - 1
+            if s.cell_start[first] == s.cell_start[last] + s.cell_count[last]:
+                return 0
+        return (2 * reach_at(li, level) + 1) ** (dim - 1) * pieces
+
+    @numba.njit(inline="always")
+    def row_base(i, row, r, level, s):
+        """Linear index of the axis-0 origin of the row-th of the (2 r + 1)^(dim-1) rows of
+        cells of `level` around particle i, or -1 where the row lies outside a non-periodic
+        axis."""
+        side = 2 * r + 1
+        base = s.grid_i[offsets + level] if levelled else 0
         step = 1
         for k in range(1, dim):
-            ck = coord(s.pos[k, i], k, s.grid_f, s.grid_i) + (row // step) % side - reach
+            ck = coord(s.pos[k, i], k, level, s.grid_f, s.grid_i) + (row // step) % side - r
             step *= side
-            n = s.grid_i[k]
+            n = s.grid_i[k] << level
             if (wrap >> k) & 1:
                 ck = (ck + n) % n
             elif ck < 0 or ck >= n:
                 return -1
-            base += ck * s.grid_i[dim + k]
+            base += ck * (s.grid_i[dim + k] << (level * k))
         return base
 
     @numba.njit(inline="always")
@@ -63,17 +138,18 @@ def make_search(dim, reach, wrap):
         return start, s.cell_start[last] + s.cell_count[last] - start
 
     @numba.njit(inline="always")
-    def segment(i, o, s):
-        """(start, count) of the o-th run of candidate slots for particle i: in the row of
-        cells o // pieces, the cells within `reach` of i's along axis 0 (with periodic
-        wrap: the wrapped-round cells below, those in the box, the wrapped-round cells
-        above)."""
-        base = row_base(i, o // pieces, s)
+    def segment(i, li, level, o, s):
+        """(start, count) of the o-th run of candidate slots in `level` for particle i of
+        level li: in the row of cells o // pieces, the cells within reach of i's along
+        axis 0 (with periodic wrap: the wrapped-round cells below, those in the box, the
+        wrapped-round cells above)."""
+        r = reach_at(li, level)
+        base = row_base(i, o // pieces, r, level, s)
         if base < 0:
             return 0, 0
-        n = s.grid_i[0]
-        c = coord(s.pos[0, i], 0, s.grid_f, s.grid_i)
-        lo, hi = c - reach, c + reach
+        n = s.grid_i[0] << level
+        c = coord(s.pos[0, i], 0, level, s.grid_f, s.grid_i)
+        lo, hi = c - r, c + r
         piece = o % pieces
         if piece == 1 or not periodic:
             return cell_run(base + max(lo, 0), base + min(hi, n - 1), s)
@@ -81,12 +157,5 @@ def make_search(dim, reach, wrap):
             return cell_run(base + lo + n, base + n - 1, s)
         return cell_run(base, base + hi - n, s)
 
-    @numba.njit(inline="always")
-    def h_cap(grid_f):
-        """The largest h whose support fits `reach` cells: the search visits that many each way."""
-        cap = reach / (SUPPORT * grid_f[dim])
-        for k in range(1, dim):
-            cap = min(cap, reach / (SUPPORT * grid_f[dim + k]))
-        return cap
-
-    return SimpleNamespace(segments=segments, cell_of=cell_of, segment=segment, h_cap=h_cap)
+    return SimpleNamespace(cell_of=cell_of, levels=levels, level_of=level_of, segments=segments, segment=segment,
+                           h_cap=h_cap)

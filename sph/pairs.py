@@ -28,7 +28,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
     adaptive = "adaptive-h" in terms
     pressure_energy = "pressure-energy" in terms
     visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
-    segments, segment = search.segments, search.segment
+    levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
     images, image_kind, separation, image_vel = (boundary.images, boundary.image_kind, boundary.separation,
                                                  boundary.image_vel)
 
@@ -45,31 +45,33 @@ def make_pairs(dim, kernel, terms, search, boundary):
         dys = 0.0
         xi = 1.0 / hi
         seen = 0
+        li = level_of(i, s)
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
-            for o in range(segments):
-                start, count = segment(i, o, s)
-                j = start + (lane - seen) % lanes
-                seen += count
-                # not range(): with a run-time step it keeps a signed trip count beside j
-                while j < start + count:
-                    u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
-                    j += lanes
-                    r0, r1, r2 = separation(i, u, s, mirror)
-                    d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    length = hi if adaptive else 0.5 * (hi + h[u])
-                    if d2 < (SUPPORT * length) ** 2:
-                        r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
-                        x = xi if adaptive else 1.0 / length
-                        wij = w(r, x)
-                        rs += m[u] * wij
-                        if pressure_energy:
-                            ys += m[u] * e[u] * wij
-                        if adaptive:
-                            dwdh = -(dim * wij + r * dwdr(r, x)) * x
-                            drs += m[u] * dwdh
+            for level in range(levels(s)):
+                for o in range(segments(i, li, level, s)):
+                    start, count = segment(i, li, level, o, s)
+                    j = start + (lane - seen) % lanes
+                    seen += count
+                    # not range(): with a run-time step it keeps a signed trip count beside j
+                    while j < start + count:
+                        u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                        j += lanes
+                        r0, r1, r2 = separation(i, u, s, mirror)
+                        d2 = r0 * r0 + r1 * r1 + r2 * r2
+                        length = hi if adaptive else 0.5 * (hi + h[u])
+                        if d2 < (SUPPORT * length) ** 2:
+                            r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
+                            x = xi if adaptive else 1.0 / length
+                            wij = w(r, x)
+                            rs += m[u] * wij
                             if pressure_energy:
-                                dys += m[u] * e[u] * dwdh
+                                ys += m[u] * e[u] * wij
+                            if adaptive:
+                                dwdh = -(dim * wij + r * dwdr(r, x)) * x
+                                drs += m[u] * dwdh
+                                if pressure_energy:
+                                    dys += m[u] * e[u] * dwdh
         return rs, drs, ys, dys
 
     @numba.njit(inline="always")
@@ -94,78 +96,80 @@ def make_pairs(dim, kernel, terms, search, boundary):
         ai = s.alpha[i] if switch else alpha
         vsig = 2.0 * ci
         seen = 0
+        li = level_of(i, s)
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
-            for o in range(segments):
-                start, count = segment(i, o, s)
-                j = start + (lane - seen) % lanes
-                seen += count
-                # not range(): with a run-time step it keeps a signed trip count beside j
-                while j < start + count:
-                    u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
-                    itself = j == i and mirror == 0
-                    j += lanes
-                    if itself:
-                        continue
-                    r0, r1, r2 = separation(i, u, s, mirror)
-                    d2 = r0 * r0 + r1 * r1 + r2 * r2
-                    hij = 0.5 * (hi + h[u])
-                    reach = max(hi, h[u]) if adaptive else hij
-                    if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
-                        continue
-                    r = abs(r0) if dim == 1 else math.sqrt(d2)
-                    # 1 / r, 1 / h_j (adaptive) or 1 / h_ij, and 1 / rho_j from one FP64 reciprocal
-                    rhoj = rho[u]
-                    hr = h[u] if adaptive else hij
-                    rh = r * hr
-                    inv = 1.0 / (rh * rhoj)
-                    inv_rh = rhoj * inv
-                    inv_r = hr * inv_rh
-                    inv_rhoj = rh * inv
-                    if adaptive:
-                        fi = dwdr(r, xi) * inv_r
-                        fj = dwdr(r, r * inv_rh) * inv_r
-                        f = 0.5 * (fi + fj)
-                    else:
-                        f = dwdr(r, r * inv_rh) * inv_r  # grad_i W = f * (x_i - x_j)
-                    v0 = vel[0, i] - image_vel(u, 0, s, mirror)
-                    v1 = vel[1, i] - image_vel(u, 1, s, mirror) if dim > 1 else 0.0
-                    v2 = vel[2, i] - image_vel(u, 2, s, mirror) if dim > 2 else 0.0
-                    vr = v0 * r0 + v1 * r1 + v2 * r2
-                    if switch:  # beta scales with alpha, as Morris & Monaghan take it
-                        aij = 0.5 * (ai + s.alpha[u])
-                        pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
-                    else:
-                        pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, alpha, beta, eps)
-                    if adaptive and pressure_energy:
-                        pe = gm2 * ei * e[u]
-                        gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
-                        coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / p[u] * fj + pij * f)
-                        dei += m[u] * (gi + 0.5 * pij * f) * vr
-                    elif adaptive:
-                        grj = p[u] * inv_rhoj * inv_rhoj / omega[u]
-                        coef = m[u] * (gri * fi + grj * fj + pij * f)
-                        dei += m[u] * (gri * fi + 0.5 * pij * f) * vr
-                    elif pressure_energy:
-                        pe = gm2 * ei * e[u]
-                        coef = m[u] * (pe * (inv_pi + 1.0 / p[u]) + pij) * f
-                        dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
-                    else:
-                        coef = m[u] * (pri + p[u] * inv_rhoj * inv_rhoj + pij) * f
-                        dei += 0.5 * coef * vr
-                    a0 -= coef * r0
-                    if dim > 1:  # r1 = 0 is no zero to the compiler: 0 * inf is NaN
-                        a1 -= coef * r1
-                    if dim > 2:
-                        a2 -= coef * r2
-                    if conductivity:
-                        dei += m[u] * T.price_conductivity(ei, e[u], pi, p[u], rhoi, rhoj, alpha_u) * f * r
-                    if divergence:
-                        divi += m[u] * f * vr
-                    if diffusion:
-                        drhoi += delta * hij * (ci + c[u]) * m[u] * inv_rhoj * (rhoi - rhoj) * f
-                    sig = T.signal_velocity(ci, c[u], vr * inv_r)
-                    vsig = sig if sig > vsig else vsig  # max() orders NaNs too, some eight instructions
+            for level in range(levels(s)):
+                for o in range(segments(i, li, level, s)):
+                    start, count = segment(i, li, level, o, s)
+                    j = start + (lane - seen) % lanes
+                    seen += count
+                    # not range(): with a run-time step it keeps a signed trip count beside j
+                    while j < start + count:
+                        u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                        itself = j == i and mirror == 0
+                        j += lanes
+                        if itself:
+                            continue
+                        r0, r1, r2 = separation(i, u, s, mirror)
+                        d2 = r0 * r0 + r1 * r1 + r2 * r2
+                        hij = 0.5 * (hi + h[u])
+                        reach = max(hi, h[u]) if adaptive else hij
+                        if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
+                            continue
+                        r = abs(r0) if dim == 1 else math.sqrt(d2)
+                        # 1 / r, 1 / h_j (adaptive) or 1 / h_ij, and 1 / rho_j from one FP64 reciprocal
+                        rhoj = rho[u]
+                        hr = h[u] if adaptive else hij
+                        rh = r * hr
+                        inv = 1.0 / (rh * rhoj)
+                        inv_rh = rhoj * inv
+                        inv_r = hr * inv_rh
+                        inv_rhoj = rh * inv
+                        if adaptive:
+                            fi = dwdr(r, xi) * inv_r
+                            fj = dwdr(r, r * inv_rh) * inv_r
+                            f = 0.5 * (fi + fj)
+                        else:
+                            f = dwdr(r, r * inv_rh) * inv_r  # grad_i W = f * (x_i - x_j)
+                        v0 = vel[0, i] - image_vel(u, 0, s, mirror)
+                        v1 = vel[1, i] - image_vel(u, 1, s, mirror) if dim > 1 else 0.0
+                        v2 = vel[2, i] - image_vel(u, 2, s, mirror) if dim > 2 else 0.0
+                        vr = v0 * r0 + v1 * r1 + v2 * r2
+                        if switch:  # beta scales with alpha, as Morris & Monaghan take it
+                            aij = 0.5 * (ai + s.alpha[u])
+                            pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
+                        else:
+                            pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, alpha, beta, eps)
+                        if adaptive and pressure_energy:
+                            pe = gm2 * ei * e[u]
+                            gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
+                            coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / p[u] * fj + pij * f)
+                            dei += m[u] * (gi + 0.5 * pij * f) * vr
+                        elif adaptive:
+                            grj = p[u] * inv_rhoj * inv_rhoj / omega[u]
+                            coef = m[u] * (gri * fi + grj * fj + pij * f)
+                            dei += m[u] * (gri * fi + 0.5 * pij * f) * vr
+                        elif pressure_energy:
+                            pe = gm2 * ei * e[u]
+                            coef = m[u] * (pe * (inv_pi + 1.0 / p[u]) + pij) * f
+                            dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
+                        else:
+                            coef = m[u] * (pri + p[u] * inv_rhoj * inv_rhoj + pij) * f
+                            dei += 0.5 * coef * vr
+                        a0 -= coef * r0
+                        if dim > 1:  # r1 = 0 is no zero to the compiler: 0 * inf is NaN
+                            a1 -= coef * r1
+                        if dim > 2:
+                            a2 -= coef * r2
+                        if conductivity:
+                            dei += m[u] * T.price_conductivity(ei, e[u], pi, p[u], rhoi, rhoj, alpha_u) * f * r
+                        if divergence:
+                            divi += m[u] * f * vr
+                        if diffusion:
+                            drhoi += delta * hij * (ci + c[u]) * m[u] * inv_rhoj * (rhoi - rhoj) * f
+                        sig = T.signal_velocity(ci, c[u], vr * inv_r)
+                        vsig = sig if sig > vsig else vsig  # max() orders NaNs too, some eight instructions
         return a0, a1, a2, dei, drhoi, divi, vsig
 
     return density_sums, force_sums
