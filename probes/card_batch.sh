@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now, for the 2D/3D work: part 6 (the current
+# writes in $OUT/batch.tgz. Most wanted now: part 7 (the levelled search for adaptive h:
+# CUDA against the CPU twin, Noh 3D adaptive at the sizes, the ratio to .base =
+# main before levels, 5e32043, with probes/ copied in; ~560 s); for the 2D/3D work: part 6 (the current
 # search against .base and CUDA against its CPU twin on 2D/3D scenes, ~200 s), then 3
 # (Sedov 3D and Noh 2D/3D at the sizes, ~350 s), 5 (the Sedov 3D study, ~270 s),
 # 4 (the radial problems with adaptive h). The 1D performance parts: 0 (the most wanted of
@@ -123,5 +125,14 @@ mkdir -p $OUT/sedov_3d && cp /tmp/sedov_3d/*.nc /tmp/sedov_3d/*.png $OUT/sedov_3
 timeout 60 python3 -m probes.radial_runs $OUT/rows --keep 1000 sedov-3d:64 noh-3d:64 > $OUT/rows.log 2>&1; snap
 (time timeout 150 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=sedov-3d --scene=noh-2d) > $OUT/check.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 6, not '$1'" >&2; exit 2 ;;
+7)
+# the levelled search (adaptive h): CUDA against its CPU twin on a 3D and a 1D adaptive
+# scene, Noh 3D with adaptive h at the sizes (plateau within 10% of 64), then the
+# one-level search of .base (main before levels) on the same run for the ratio
+(time timeout 170 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=noh-3d-adaptive --scene=sod-adaptive-switch) > $OUT/check.log 2>&1; snap
+ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosity-switch,artificial-conductivity,adaptive-h --set eta=1.2 --tag adaptive"
+(time timeout 300 python3 -m probes.radial_runs $OUT/levels --keep 12000 $ADAPT noh-3d:40 noh-3d:64 noh-3d:100 noh-3d:128) > $OUT/noh3d_levels.log 2>&1; snap
+(cd .base && PYTHONPATH=/tmp/site:. timeout 90 python3 -m probes.radial_runs $OUT/base --keep 1000 $ADAPT noh-3d:40) > $OUT/base.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 7, not '$1'" >&2; exit 2 ;;
 esac
