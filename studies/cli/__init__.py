@@ -8,7 +8,7 @@ from studies.io.atomic import check_writable
 from studies.io.errors import InputError
 
 # the arguments that name something the command writes
-OUTPUTS = ("out", "plot", "animate", "map")
+OUTPUTS = ("out", "plot", "animate", "map", "render")
 
 
 def _output_args(parser):
@@ -24,7 +24,7 @@ def _version():
 
 
 def build_parser():
-    from studies.cli import bench, reference, report, run, seed, study
+    from studies.cli import bench, reference, render, report, run, seed, study
     parser = argparse.ArgumentParser(prog="sph-verify", description=__doc__)
     parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -33,6 +33,7 @@ def build_parser():
     seed.add_parser(sub)
     study.add_parsers(sub)
     report.add_parser(sub)
+    render.add_parser(sub)
     bench.add_parsers(sub)
     return parser
 

@@ -59,6 +59,9 @@ def report_solution(sol, problem, args, label):
     if args.out:
         from studies.io.solution import write_netcdf
         print(f"wrote {write_netcdf(sol, args.out)}")
+    if getattr(args, "render", None):
+        from studies.cli.render import draw
+        return draw(sol, problem, "rho", args.render)
 
 
 def _reference(args):

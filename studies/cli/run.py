@@ -16,11 +16,14 @@ def add_parser(sub, output_args, report):
     run.add_argument("--set", action="append", metavar="KEY=VALUE",
                      help=f"override a method key: {', '.join(scenes.DEFAULTS)}")
     run.add_argument("--snapshots", type=int, default=0, metavar="K",
-                     help="write K snapshots as an XDMF time series next to --out")
+                     help="write K snapshots as a time series next to --out (--series)")
+    run.add_argument("--series", choices=("xdmf", "pvd"), default="xdmf",
+                     help="the snapshots' format: XDMF + HDF5, or a PVD collection of VTU files (default: %(default)s)")
     run.add_argument("--animate", metavar="GIF",
                      help="animate summation and continuity density side by side against the exact solution")
     run.add_argument("--map", metavar="PNG",
                      help="draw a 2D or 3D run's fields over the plane and their error against the exact solution")
+    run.add_argument("--render", metavar="PNG", help="draw a 2D or 3D run's particles coloured by density (pyvista)")
     output_args(run)
     run.set_defaults(func=lambda args: _run(args, report))
 
@@ -34,8 +37,9 @@ def _run(args, report):
     problem, method = scenes.method_for(args.scene, overrides)
     if args.density:
         method = scenes.with_density(method, args.density)
-    if args.map and problem.dim == 1:
-        raise InputError(f"--map: a field map needs a 2D or 3D problem; {problem.name} has dim = 1")
+    for flag in ("map", "render"):
+        if getattr(args, flag) and problem.dim == 1:
+            raise InputError(f"--{flag}: needs a 2D or 3D problem; {problem.name} has dim = 1")
     if args.animate:
         from studies.report import animate
         animate.side_by_side(problem, method, args.backend, args.animate)
@@ -58,9 +62,10 @@ def _run(args, report):
     density = scenes.density_of(method)
     print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
     variant = Path(args.scene).stem  # a shipped scene, a scene file or a problem with the default method
-    report(sol, problem, args, f"{variant} (sph, {density} density), {sol.attrs['n_fluid']} particles")
+    code = report(sol, problem, args, f"{variant} (sph, {density} density), {sol.attrs['n_fluid']} particles")
     if args.snapshots:
         from studies.report import snapshots
-        path = snapshots.write_xdmf(result["frames"] + [dict(result["state"], t=result["t"])],
-                                    problem, method["terms"], args.out)
+        write = snapshots.write_pvd if args.series == "pvd" else snapshots.write_xdmf
+        path = write(result["frames"] + [dict(result["state"], t=result["t"])], problem, method["terms"], args.out)
         print(f"wrote {path}")
+    return code

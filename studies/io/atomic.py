@@ -22,6 +22,22 @@ def replacing(path):
         os.replace(tmp, path)
 
 
+@contextlib.contextmanager
+def replacing_folder(path):
+    """A new empty folder beside `path`, which takes its place when the block ends; an
+    older folder there is moved aside first and removed after, so a reader finds the old
+    folder or the new one whole."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp") as folder:
+        new = os.path.join(folder, "new")
+        os.mkdir(new)
+        yield new
+        if path.exists():
+            os.replace(path, os.path.join(folder, "old"))
+        os.replace(new, path)
+
+
 def write_text(path, text):
     with replacing(path) as tmp:
         Path(tmp).write_text(text)

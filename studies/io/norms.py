@@ -104,13 +104,23 @@ def blast_front(solution, problem):
     return float(centres[k - 1] + frac * (centres[k] - centres[k - 1])), float(mean[peak])
 
 
+def exact_front(problem, t):
+    """The exact shock radius at t of a 2D or 3D radial problem (Sedov's blast front,
+    Noh's shock), or None for a problem without one."""
+    if problem.kind == "sedov" and problem.dim > 1:
+        from reference import sedov
+        b = problem.blast
+        return float(sedov.shock_radius(t, b["energy"], b["rho0"], problem.gamma, nu=problem.dim))
+    if problem.kind == "implosion" and problem.dim > 1:
+        return float(problem.shock_radius(t))
+    return None
+
+
 def radial_summary(solution, problem):
     """One line on a 2D or 3D blast's front or an implosion's plateau against the exact
     values, or None for other problems."""
     if problem.kind == "sedov" and problem.dim > 1:
-        from reference import sedov
-        b = problem.blast
-        exact = sedov.shock_radius(solution.attrs["t"], b["energy"], b["rho0"], problem.gamma, nu=problem.dim)
+        exact = exact_front(problem, solution.attrs["t"])
         front, peak = blast_front(solution, problem)
         return f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%), peak rho {peak:.4g}"
     if problem.kind == "implosion":

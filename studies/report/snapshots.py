@@ -1,16 +1,18 @@
-"""Particle snapshots as an XDMF temporal collection (ParaView opens it as a time
-series): one HDF5 file with each frame's positions (a polyvertex cloud) and fields,
-one XML file naming them. Written through temporary files and renamed, so a crash
-leaves no half series.
+"""Particle snapshots as a time series ParaView opens with moving particles: an XDMF
+temporal collection (one HDF5 file with each frame's positions, a polyvertex cloud, and
+fields; one XML file naming them), or a PVD collection of one VTU file a frame (vertex
+cells, the fields and the velocity vector as point data). Written through temporary
+files and renamed, so a crash leaves no half series.
 
-Written with h5py rather than meshio: meshio's XDMF time-series writer keeps one fixed
-geometry for all steps, and particles move."""
+XDMF is written with h5py rather than meshio: meshio's XDMF time-series writer keeps one
+fixed geometry for all steps, and particles move."""
 from pathlib import Path
 
 import numpy as np
 
 from sph.engine import pressure
-from studies.io.atomic import replacing
+from studies.io.atomic import replacing, replacing_folder
+
 
 FIELDS = ("rho", "v", "p", "e", "m", "h")
 
@@ -60,3 +62,30 @@ def write_xdmf(frames, problem, terms, out):
                 + "\n".join(grids) + "\n</Grid></Domain></Xdmf>\n")
         Path(tmp_xml).write_text(text)
     return xdmf
+
+
+def write_pvd(frames, problem, terms, out):
+    """Write frames as NAME.pvd beside `out`, naming NAME_frames/NNNN.vtu (meshio),
+    each with its time; the folder is written whole, then renamed into place."""
+    import meshio
+
+    out = Path(out)
+    pvd, folder = out.with_suffix(".pvd"), out.parent / f"{out.stem}_frames"
+    entries = []
+    with replacing(pvd) as tmp_pvd, replacing_folder(folder) as tmp_folder:
+        for k, frame in enumerate(frames):
+            pos, fields = _frame_fields(frame, problem.gamma, terms)
+            n = pos.shape[1]
+            points = np.zeros((n, 3))
+            points[:, :pos.shape[0]] = pos.T
+            velocity = np.zeros((n, 3))
+            velocity[:, :pos.shape[0]] = frame["vel"][:, frame["kind"] == 0].T
+            data = {name: fields[name] for name in FIELDS if name != "v"}
+            data["velocity"] = velocity
+            name = f"{k:04d}.vtu"
+            meshio.write(Path(tmp_folder) / name,
+                         meshio.Mesh(points, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data))
+            entries.append(f'<DataSet timestep="{frame["t"]:.17g}" part="0" file="{folder.name}/{name}"/>')
+        Path(tmp_pvd).write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">'
+                                 '<Collection>\n' + "\n".join(entries) + "\n</Collection></VTKFile>\n")
+    return pvd

@@ -1,0 +1,50 @@
+"""`sph-verify render RUN.nc --field rho --out frame.png`: a 2D or 3D run's particles
+drawn with pyvista, off screen (studies.report.render)."""
+from pathlib import Path
+import sys
+
+from studies.io.errors import InputError
+
+
+def add_parser(sub):
+    rp = sub.add_parser("render", help="draw a 2D or 3D run's particles coloured by a field (pyvista)")
+    rp.add_argument("run", help="a run's Solution (netCDF, sph-verify run --out)")
+    rp.add_argument("--field", default="rho", help="rho, p, e, speed, v, vy, vz, h or m (default: %(default)s)")
+    rp.add_argument("--out", help="the PNG (default: beside the run, NAME_FIELD.png)")
+    rp.set_defaults(func=_render)
+
+
+def open_run(path):
+    """A run's Solution and its problem from a netCDF file; InputError if it is not one."""
+    import xarray as xr
+    from studies import problems
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"run = {str(path)!r}: no such file")
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            sol = ds.load()
+    except (OSError, ValueError) as err:
+        raise InputError(f"run = {str(path)!r}: not a netCDF dataset ({type(err).__name__})") from None
+    if "problem" not in sol.attrs or "solver" not in sol.attrs:
+        raise InputError(f"run = {str(path)!r}: not a run's Solution (no solver and problem attributes)")
+    return sol, problems.load(sol.attrs["problem"])
+
+
+def draw(sol, problem, field, out):
+    """Render, or say in one line why this machine cannot (exit 1)."""
+    from studies.report import render
+    try:
+        print(f"wrote {render.render(sol, problem, out, field)}")
+    except render.Unavailable as err:
+        print(f"sph-verify: cannot render: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _render(args):
+    from studies.report.render import field_values
+    sol, problem = open_run(args.run)
+    field_values(sol, args.field)  # a bad field is bad input before anything is drawn
+    out = args.out or str(Path(args.run).with_name(f"{Path(args.run).stem}_{args.field}.png"))
+    return draw(sol, problem, args.field, out)

@@ -1,0 +1,111 @@
+"""Renders of 2D and 3D particle Solutions with pyvista (VTK), off screen: the particles
+as points about one spacing wide, coloured by a field with a labelled colour bar, the box
+outlined, and the exact solution's shock (Sedov's front, Noh's shock) as a red circle
+where the problem has one. In 3D the half z > mid-box is cut away, so the interior shows
+on the cut face, seen from above at a slant.
+
+pyvista is imported only here, when a render is asked for: without it, or without an
+OpenGL path VTK can render through off screen (EGL or OSMesa), `Unavailable` says so."""
+import numpy as np
+
+from studies.io.atomic import replacing
+from studies.io.errors import InputError
+from studies.io.norms import exact_front
+from studies.io.solution import positions, volumes
+
+FIELDS = ("rho", "p", "e", "speed", "v", "vy", "vz", "h", "m")
+LABELS = {"rho": "density", "p": "pressure", "e": "specific internal energy", "speed": "|v|",
+          "v": "v_x", "vy": "v_y", "vz": "v_z", "h": "smoothing length h", "m": "mass"}
+WINDOW = (960, 800)
+
+
+class Unavailable(RuntimeError):
+    """No renderer here: pyvista missing, or no off-screen OpenGL path."""
+
+
+def _pyvista():
+    try:
+        import pyvista
+    except ImportError as err:
+        raise Unavailable(f"rendering needs pyvista and vtk ({err}): pip install 'sph-verify[viz]'") from None
+    pyvista.OFF_SCREEN = True
+    return pyvista
+
+
+def field_values(sol, field):
+    """A field of a Solution per particle ("speed": |v| over the axes it has)."""
+    if field not in FIELDS:
+        raise InputError(f"field = {field!r}: must be one of {', '.join(FIELDS)}")
+    if field == "speed":
+        return np.sqrt(sum(sol[k].values ** 2 for k in ("v", "vy", "vz") if k in sol))
+    if field not in sol:
+        raise InputError(f"field = {field!r}: this {len(positions(sol))}D Solution has no {field}")
+    return sol[field].values
+
+
+def render(sol, problem, path, field="rho", limits=None, title=None):
+    """Draw a 2D or 3D Solution's particles coloured by `field` into the PNG `path`
+    (written atomically); `limits` (lo, hi) fixes the colour scale, as frames of one
+    animation need. Returns the path."""
+    pos = positions(sol)
+    dim = pos.shape[0]
+    if dim == 1:
+        raise InputError(f"render: a render needs a 2D or 3D Solution; {problem.name} has dim = 1 "
+                         "(sph-verify plot draws 1D profiles)")
+    values = field_values(sol, field)
+    pv = _pyvista()
+    points = np.zeros((pos.shape[1], 3))
+    points[:, :dim] = pos.T
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    keep = np.ones(points.shape[0], bool)
+    cut = 0.5 * (lo[2] + hi[2])
+    if dim == 3:
+        keep = points[:, 2] <= cut
+    spacing = float(np.median(volumes(sol))) ** (1.0 / dim)
+    extent = float(np.max(hi[:dim] - lo[:dim])) or 1.0
+    # the box spans some 0.7 of the window's width: squares a little wider than a spacing
+    # tile the plane in 2D, spheres a little narrower show their neighbours in 3D
+    point_px = float(np.clip((1.1 if dim == 2 else 0.9) * spacing / extent * 0.7 * WINDOW[0], 1.0, 40.0))
+    label = LABELS[field]
+    try:
+        plotter = pv.Plotter(off_screen=True, window_size=WINDOW)
+    except Exception as err:  # VTK's window classes raise many kinds; each means no render window
+        raise Unavailable(f"no off-screen OpenGL render window here ({type(err).__name__}: {err}); VTK "
+                          "needs EGL (a GPU driver) or OSMesa (Mesa's software renderer)") from None
+    try:
+        plotter.set_background("white")
+        cloud = pv.PolyData(points[keep])
+        cloud[label] = values[keep]
+        bounds = limits or (float(np.min(values)), float(np.max(values)))
+        plotter.add_mesh(cloud, scalars=label, cmap="viridis", clim=bounds, point_size=point_px,
+                         render_points_as_spheres=dim == 3,
+                         scalar_bar_args={"title": label, "color": "black", "vertical": True,
+                                          "position_x": 0.86, "position_y": 0.15, "height": 0.7})
+        box = pv.Box(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], cut if dim == 3 else hi[2]))
+        plotter.add_mesh(box.outline(), color="black", line_width=2)
+        front = exact_front(problem, float(sol.attrs["t"]))
+        caption = title or f"{problem.name}, {label}, t = {float(sol.attrs['t']):g}"
+        if front is not None:
+            z = cut + 1e-3 * extent if dim == 3 else 1e-3 * extent
+            ring = pv.Polygon(center=(0.0, 0.0, z), radius=front, normal=(0.0, 0.0, 1.0), n_sides=256)
+            plotter.add_mesh(ring, style="wireframe", color="red", line_width=3)
+            caption += f"\nred: exact shock, r = {front:.4g}"
+        plotter.add_text(caption, position="upper_left", font_size=12, color="black")
+        if dim == 3:
+            plotter.view_vector((0.45, -0.75, 1.0), viewup=(0.0, 0.0, 1.0))
+        else:
+            plotter.view_xy()
+        plotter.reset_camera()
+        plotter.camera.zoom(1.15 if dim == 2 else 0.95)
+        with replacing(path) as tmp:
+            plotter.screenshot(tmp)
+    finally:
+        plotter.close()
+    return path
+
+
+def colour_limits(solutions, field):
+    """One colour scale (lo, hi) for a field over several Solutions (an animation's frames,
+    runs drawn side by side)."""
+    values = [field_values(sol, field) for sol in solutions]
+    return float(min(v.min() for v in values)), float(max(v.max() for v in values))

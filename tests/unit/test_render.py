@@ -1,0 +1,89 @@
+"""Renders (pyvista, off screen) of 2D and 3D Solutions built from exact solutions on a
+lattice, checked by their pixels: not a blank image, the dense core coloured as the top of
+the colour scale, the exact shock drawn in red; and the PVD time series read back with
+meshio."""
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from studies import problems
+from studies.cli import main
+from studies.io.solution import make_solution, write_netcdf
+from studies.report import render, snapshots
+
+
+def exact_solution(name, n):
+    """The exact solution of a radial problem at t_end on an n^dim lattice over
+    [-0.5, 0.5]^dim, as a particle Solution (equal volumes)."""
+    problem = problems.load(name)
+    k = (np.arange(n) + 0.5) / n - 0.5
+    pos = np.array([a.ravel() for a in np.meshgrid(*[k] * problem.dim, indexing="ij")])
+    ex = problem.exact_at(pos, problem.t_end)
+    volume = 1.0 / n**problem.dim
+    fields = {"rho": ex["rho"], "v": ex["v"] * 0.0, "p": ex["p"], "e": ex["e"], "m": ex["rho"] * volume,
+              "h": np.full(pos.shape[1], 1.2 / n)}
+    for axis, row in zip("yz", pos[1:]):
+        fields[axis], fields[f"v{axis}"] = row, np.zeros_like(row)
+    return make_solution(pos[0], fields, t=problem.t_end, solver="sph", method={}, wall_s=0.0, steps=0,
+                         problem=name), problem
+
+
+def pixels(path):
+    return np.asarray(Image.open(path).convert("RGB")).astype(int)
+
+
+def counts(img):
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return {"drawn": np.mean((r < 240) | (g < 240) | (b < 240)),
+            "yellow": np.count_nonzero((r > 200) & (g > 200) & (b < 100)),   # viridis' top
+            "purple": np.count_nonzero((r < 100) & (g < 50) & (b > 60)),      # viridis' bottom
+            "red": np.count_nonzero((r > 180) & (g < 60) & (b < 60))}
+
+
+def test_a_2d_render_shows_noh_s_dense_core_inside_the_exact_shock(tmp_path):
+    sol, problem = exact_solution("noh-2d", 60)
+    img = pixels(render.render(sol, problem, tmp_path / "noh.png"))
+    c = counts(img)
+    assert c["drawn"] > 0.4 and c["red"] > 200
+    h, w, _ = img.shape
+    centre = img[h // 2 - 5:h // 2 + 5, w // 2 - 5:w // 2 + 5].reshape(-1, 3).mean(axis=0)
+    assert centre[0] > 200 and centre[1] > 200 and centre[2] < 100, centre  # rho = 16, the scale's top
+
+
+def test_a_3d_render_cuts_the_blast_open(tmp_path):
+    sol, problem = exact_solution("sedov-3d", 24)
+    c = counts(pixels(render.render(sol, problem, tmp_path / "sedov.png")))
+    # the cut face shows the evacuated core (the scale's bottom) inside the dense shell
+    assert c["drawn"] > 0.3 and c["purple"] > 500 and c["yellow"] > 500 and c["red"] > 100, c
+
+
+def test_render_command_writes_beside_the_run_and_refuses_a_bad_field(tmp_path, capsys):
+    sol, _ = exact_solution("sedov-2d", 24)
+    run = write_netcdf(sol, tmp_path / "blast.nc")
+    assert main(["render", str(run), "--field", "vorticity"]) == 2
+    assert "field = 'vorticity'" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["blast.nc"]
+    assert main(["render", str(run), "--field", "p"]) == 0
+    assert counts(pixels(tmp_path / "blast_p.png"))["drawn"] > 0.3
+
+
+def test_snapshots_as_a_pvd_collection_read_back(tmp_path):
+    rng = np.random.default_rng(1)
+    frames = []
+    for k in range(3):
+        n = 50
+        frames.append({"pos": rng.uniform(size=(2, n)), "vel": rng.normal(size=(2, n)), "rho": rng.uniform(1, 2, n),
+                       "e": rng.uniform(1, 2, n), "m": np.full(n, 0.01), "h": np.full(n, 0.1),
+                       "kind": np.zeros(n, np.int32), "t": 0.1 * (k + 1)})
+    problem = problems.load("sedov-2d")
+    path = snapshots.write_pvd(frames, problem, ("summation-density",), tmp_path / "run.nc")
+    sets = ET.parse(path).getroot().findall("./Collection/DataSet")
+    assert [float(s.get("timestep")) for s in sets] == pytest.approx([0.1, 0.2, 0.3])
+    import meshio
+    last = meshio.read(tmp_path / sets[-1].get("file"))
+    assert np.allclose(last.points[:, :2], frames[-1]["pos"].T) and np.all(last.points[:, 2] == 0)
+    assert np.allclose(last.point_data["velocity"][:, :2], frames[-1]["vel"].T)
+    assert np.allclose(last.point_data["p"], (problem.gamma - 1) * frames[-1]["rho"] * frames[-1]["e"])
+    assert {"rho", "e", "m", "h"} <= set(last.point_data)
