@@ -331,13 +331,15 @@ def pressure(state, gamma, terms):
     return (gamma - 1.0) * state["rho"] * state["e"]
 
 
-def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive"):
+def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive", on_frame=None):
     """Advance a scene to t_end. Returns a dict with the host state (sorted by pid),
     t, steps, wall_s (the time loop alone), compile_s, backend, device, loop (cpu, or the
     CUDA backend's: grid, block or phases), and `frames`:
     the states at `snapshots` evenly spaced times before t_end (the time step is
-    clipped to land on each). `threads`: the CPU backend's thread policy (sph.threads);
-    the result's `thread_steps` says how many steps ran on how many threads."""
+    clipped to land on each), or none where `on_frame(state)` takes each as it comes (a
+    long series need not be held; wall_s then includes its time). `threads`: the CPU
+    backend's thread policy (sph.threads); the result's `thread_steps` says how many steps
+    ran on how many threads."""
     scene.validate()
     if isinstance(snapshots, bool) or not isinstance(snapshots, int) or snapshots < 0:
         raise SceneError(f"snapshots = {snapshots!r}: must be an integer >= 0")
@@ -373,7 +375,11 @@ def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive"):
                 break
             good = be.checkpoint()
         if target < scene.t_end:
-            frames.append(dict(_sorted(be.fetch(OUTPUT)), t=float(ctl[S.T])))
+            frame = dict(_sorted(be.fetch(OUTPUT)), t=float(ctl[S.T]))
+            if on_frame is None:
+                frames.append(frame)
+            else:
+                on_frame(frame)
     be.synchronize()
     wall = time.perf_counter() - start
     return {"state": _sorted(be.fetch(OUTPUT)), "t": float(ctl[S.T]),

@@ -41,6 +41,8 @@ def _run(args, report):
         if getattr(args, flag) and problem.dim == 1:
             raise InputError(f"--{flag}: needs a 2D or 3D problem; {problem.name} has dim = 1")
     if args.animate:
+        if Path(args.animate).suffix.lower() != ".gif":
+            raise InputError(f"--animate = {args.animate!r}: the animation is a GIF (name it NAME.gif)")
         from studies.report import animate
         animate.side_by_side(problem, method, args.backend, args.animate)
         print(f"wrote {args.animate}")

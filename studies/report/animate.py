@@ -1,5 +1,7 @@
 """The seed article's two animations in one: summation and continuity density side by
-side against the moving exact solution, as a GIF."""
+side against the moving exact solution, as a GIF: in 1D the profiles (matplotlib), in 2D
+and 3D the particles rendered (pyvista, studies.report.render) as each snapshot comes,
+so that no run's states are held, on one colour scale, the exact shock drawn over them."""
 from sph import engine
 from studies import scenes
 from studies.io.atomic import replacing
@@ -16,6 +18,8 @@ def density_top(exact_rho, runs):
 
 
 def side_by_side(problem, method, backend, path, frames=FRAMES):
+    if problem.dim > 1:
+        return rendered_side_by_side(problem, method, backend, path, frames)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -59,4 +63,43 @@ def side_by_side(problem, method, backend, path, frames=FRAMES):
     with replacing(path) as tmp:
         anim.save(tmp, writer=PillowWriter(fps=8))
     plt.close(fig)
+    return path
+
+
+def rendered_side_by_side(problem, method, backend, path, frames=FRAMES):
+    """The two densities' runs rendered frame by frame at half size, each pair of frames
+    joined side by side, as a GIF. The colour scale is the exact density's range over
+    the frames' times at the initial particles."""
+    import numpy as np
+    from PIL import Image
+    from studies.report import render
+
+    times = [problem.t_end * (k + 1) / frames for k in range(frames)]
+    images = {}
+    limits = None
+    for density in ("summation", "continuity"):
+        scene = scenes.build(problem, scenes.with_density(method, density))
+        fluid = np.ones(scene.n, bool) if scene.frozen is None else ~np.asarray(scene.frozen, bool)
+        if limits is None:
+            exact = [problem.exact_at(scene.pos[:, fluid], t)["rho"] for t in [0.0] + times]
+            limits = (float(min(e.min() for e in exact)), float(max(e.max() for e in exact)))
+        spacing = float(np.median(scene.m / scene.rho)) ** (1.0 / scene.dim)
+        shots = images[density] = []
+
+        def shoot(frame, density=density, shots=shots, spacing=spacing):
+            keep = frame["kind"] == 0
+            img = render.draw(frame["pos"][:, keep], frame["rho"][keep], spacing, frame["t"], problem,
+                              f"density ({density})", limits=limits)
+            shots.append(Image.fromarray(img).reduce(2))
+
+        result = engine.run(scene, backend=backend, snapshots=frames - 1, on_frame=shoot)
+        shoot(dict(result["state"], t=result["t"]))
+    joined = []
+    for left, right in zip(images["summation"], images["continuity"]):
+        pair = Image.new("RGB", (left.width + right.width, left.height), "white")
+        pair.paste(left, (0, 0))
+        pair.paste(right, (left.width, 0))
+        joined.append(pair.quantize(colors=128))
+    with replacing(path) as tmp:
+        joined[0].save(tmp, save_all=True, append_images=joined[1:], duration=150, loop=0, optimize=True)
     return path

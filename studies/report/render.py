@@ -45,14 +45,20 @@ def field_values(sol, field):
 
 def render(sol, problem, path, field="rho", limits=None, title=None):
     """Draw a 2D or 3D Solution's particles coloured by `field` into the PNG `path`
-    (written atomically); `limits` (lo, hi) fixes the colour scale, as frames of one
-    animation need. Returns the path."""
+    (written atomically); `limits` (lo, hi) fixes the colour scale. Returns the path."""
     pos = positions(sol)
-    dim = pos.shape[0]
-    if dim == 1:
+    if pos.shape[0] == 1:
         raise InputError(f"render: a render needs a 2D or 3D Solution; {problem.name} has dim = 1 "
                          "(sph-verify plot draws 1D profiles)")
     values = field_values(sol, field)
+    spacing = float(np.median(volumes(sol))) ** (1.0 / pos.shape[0])
+    return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path, limits, title)
+
+
+def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=None):
+    """Draw particles at pos (dim, N) coloured by values into the PNG `path` (written
+    atomically), or, with no path, return the image (height, width, 3)."""
+    dim = pos.shape[0]
     pv = _pyvista()
     points = np.zeros((pos.shape[1], 3))
     points[:, :dim] = pos.T
@@ -61,12 +67,10 @@ def render(sol, problem, path, field="rho", limits=None, title=None):
     cut = 0.5 * (lo[2] + hi[2])
     if dim == 3:
         keep = points[:, 2] <= cut
-    spacing = float(np.median(volumes(sol))) ** (1.0 / dim)
     extent = float(np.max(hi[:dim] - lo[:dim])) or 1.0
     # the box spans some 0.7 of the window's width: squares a little wider than a spacing
     # tile the plane in 2D, spheres a little narrower show their neighbours in 3D
     point_px = float(np.clip((1.1 if dim == 2 else 0.9) * spacing / extent * 0.7 * WINDOW[0], 1.0, 40.0))
-    label = LABELS[field]
     try:
         plotter = pv.Plotter(off_screen=True, window_size=WINDOW)
     except Exception as err:  # VTK's window classes raise many kinds; each means no render window
@@ -83,8 +87,8 @@ def render(sol, problem, path, field="rho", limits=None, title=None):
                                           "position_x": 0.86, "position_y": 0.15, "height": 0.7})
         box = pv.Box(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], cut if dim == 3 else hi[2]))
         plotter.add_mesh(box.outline(), color="black", line_width=2)
-        front = exact_front(problem, float(sol.attrs["t"]))
-        caption = title or f"{problem.name}, {label}, t = {float(sol.attrs['t']):g}"
+        front = exact_front(problem, t)
+        caption = title or f"{problem.name}, {label}, t = {t:.4g}"
         if front is not None:
             z = cut + 1e-3 * extent if dim == 3 else 1e-3 * extent
             ring = pv.Polygon(center=(0.0, 0.0, z), radius=front, normal=(0.0, 0.0, 1.0), n_sides=256)
@@ -97,6 +101,8 @@ def render(sol, problem, path, field="rho", limits=None, title=None):
             plotter.view_xy()
         plotter.reset_camera()
         plotter.camera.zoom(1.15 if dim == 2 else 0.95)
+        if path is None:
+            return plotter.screenshot(return_img=True)
         with replacing(path) as tmp:
             plotter.screenshot(tmp)
     finally:
