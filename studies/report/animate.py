@@ -83,7 +83,7 @@ def rendered_side_by_side(problem, method, backend, path, frames=FRAMES):
         if limits is None:
             exact = [problem.exact_at(scene.pos[:, fluid], t)["rho"] for t in [0.0] + times]
             limits = (float(min(e.min() for e in exact)), float(max(e.max() for e in exact)))
-        spacing = float(np.median(scene.m / scene.rho)) ** (1.0 / scene.dim)
+        spacing = float(np.quantile(scene.m / scene.rho, render.COVER)) ** (1.0 / scene.dim)
         shots = images[density] = []
 
         def shoot(frame, density=density, shots=shots, spacing=spacing):

@@ -14,9 +14,12 @@ from studies.io.norms import exact_front
 from studies.io.solution import positions, volumes
 
 FIELDS = ("rho", "p", "e", "speed", "v", "vy", "vz", "h", "m")
-LABELS = {"rho": "density", "p": "pressure", "e": "specific internal energy", "speed": "|v|",
+LABELS = {"rho": "density", "p": "pressure", "e": "specific internal energy", "speed": "speed",
           "v": "v_x", "vy": "v_y", "vz": "v_z", "h": "smoothing length h", "m": "mass"}
 WINDOW = (960, 800)
+# points are drawn one size, that of this quantile of the particles' spacings: the coarse
+# side of a density jump is covered without gaps, the dense side overlaps
+COVER = 0.9
 
 
 class Unavailable(RuntimeError):
@@ -51,7 +54,7 @@ def render(sol, problem, path, field="rho", limits=None, title=None):
         raise InputError(f"render: a render needs a 2D or 3D Solution; {problem.name} has dim = 1 "
                          "(sph-verify plot draws 1D profiles)")
     values = field_values(sol, field)
-    spacing = float(np.median(volumes(sol))) ** (1.0 / pos.shape[0])
+    spacing = float(np.quantile(volumes(sol), COVER)) ** (1.0 / pos.shape[0])
     return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path, limits, title)
 
 
@@ -72,7 +75,10 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=
     # tile the plane in 2D, spheres a little narrower show their neighbours in 3D
     point_px = float(np.clip((1.1 if dim == 2 else 0.9) * spacing / extent * 0.7 * WINDOW[0], 1.0, 40.0))
     try:
-        plotter = pv.Plotter(off_screen=True, window_size=WINDOW)
+        # without a display VTK warns that X failed before it takes EGL or OSMesa: quiet here
+        with pv.vtk_verbosity("off"):
+            plotter = pv.Plotter(off_screen=True, window_size=WINDOW)
+            plotter.render_window.Render()
     except Exception as err:  # VTK's window classes raise many kinds; each means no render window
         raise Unavailable(f"no off-screen OpenGL render window here ({type(err).__name__}: {err}); VTK "
                           "needs EGL (a GPU driver) or OSMesa (Mesa's software renderer)") from None
@@ -83,7 +89,7 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=
         bounds = limits or (float(np.min(values)), float(np.max(values)))
         plotter.add_mesh(cloud, scalars=label, cmap="viridis", clim=bounds, point_size=point_px,
                          render_points_as_spheres=dim == 3,
-                         scalar_bar_args={"title": label, "color": "black", "vertical": True,
+                         scalar_bar_args={"title": label, "color": "black", "vertical": True, "fmt": _format(bounds),
                                           "position_x": 0.86, "position_y": 0.15, "height": 0.7})
         box = pv.Box(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], cut if dim == 3 else hi[2]))
         plotter.add_mesh(box.outline(), color="black", line_width=2)
@@ -110,8 +116,10 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=
     return path
 
 
-def colour_limits(solutions, field):
-    """One colour scale (lo, hi) for a field over several Solutions (an animation's frames,
-    runs drawn side by side)."""
-    values = [field_values(sol, field) for sol in solutions]
-    return float(min(v.min() for v in values)), float(max(v.max() for v in values))
+def _format(bounds):
+    """Colour-bar labels with the digits that tell a narrow range's ticks apart (a
+    pressure uniform to 1e-3 labelled 2.498 ... 2.502, not 2.50 five times)."""
+    lo, hi = bounds
+    scale = max(abs(lo), abs(hi)) or 1.0
+    digits = 3 if hi <= lo else max(3, int(np.ceil(np.log10(scale / (hi - lo)))) + 2)
+    return f"%.{min(digits, 10)}g"
