@@ -83,11 +83,11 @@ def rendered_side_by_side(problem, method, backend, path, frames=FRAMES):
         if limits is None:
             exact = [problem.exact_at(scene.pos[:, fluid], t)["rho"] for t in [0.0] + times]
             limits = (float(min(e.min() for e in exact)), float(max(e.max() for e in exact)))
-        spacing = float(np.quantile(scene.m / scene.rho, render.COVER)) ** (1.0 / scene.dim)
         shots = images[density] = []
 
-        def shoot(frame, density=density, shots=shots, spacing=spacing):
+        def shoot(frame, density=density, shots=shots):
             keep = frame["kind"] == 0
+            spacing = (frame["m"][keep] / frame["rho"][keep]) ** (1.0 / problem.dim)
             img = render.draw(frame["pos"][:, keep], frame["rho"][keep], spacing, frame["t"], problem,
                               f"density ({density})", limits=limits)
             shots.append(Image.fromarray(img).reduce(2))

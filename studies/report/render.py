@@ -1,6 +1,6 @@
 """Renders of 2D and 3D particle Solutions with pyvista (VTK), off screen: the particles
-as points about one spacing wide, coloured by a field with a labelled colour bar, the box
-outlined, and the exact solution's shock (Sedov's front, Noh's shock) as a red circle
+coloured by a field with a labelled colour bar (in 2D squares that tile the plane, in 3D
+spheres as wide as each particle's own spacing (m / rho)^(1/3)), the box outlined, and the exact solution's shock (Sedov's front, Noh's shock) as a red circle
 where the problem has one. In 3D the half z > mid-box is cut away, so the interior shows
 on the cut face, seen from above at a slant.
 
@@ -17,8 +17,8 @@ FIELDS = ("rho", "p", "e", "speed", "v", "vy", "vz", "h", "m")
 LABELS = {"rho": "density", "p": "pressure", "e": "specific internal energy", "speed": "speed",
           "v": "v_x", "vy": "v_y", "vz": "v_z", "h": "smoothing length h", "m": "mass"}
 WINDOW = (960, 800)
-# points are drawn one size, that of this quantile of the particles' spacings: the coarse
-# side of a density jump is covered without gaps, the dense side overlaps
+# 2D squares are drawn one size, that of this quantile of the particles' spacings: the
+# coarse side of a density jump is covered without gaps, the dense side overlaps
 COVER = 0.9
 
 
@@ -54,13 +54,14 @@ def render(sol, problem, path, field="rho", limits=None, title=None):
         raise InputError(f"render: a render needs a 2D or 3D Solution; {problem.name} has dim = 1 "
                          "(sph-verify plot draws 1D profiles)")
     values = field_values(sol, field)
-    spacing = float(np.quantile(volumes(sol), COVER)) ** (1.0 / pos.shape[0])
+    spacing = volumes(sol) ** (1.0 / pos.shape[0])
     return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path, limits, title)
 
 
 def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=None):
-    """Draw particles at pos (dim, N) coloured by values into the PNG `path` (written
-    atomically), or, with no path, return the image (height, width, 3)."""
+    """Draw particles at pos (dim, N), each `spacing` wide (N,), coloured by values into
+    the PNG `path` (written atomically), or, with no path, return the image (height,
+    width, 3)."""
     dim = pos.shape[0]
     pv = _pyvista()
     points = np.zeros((pos.shape[1], 3))
@@ -72,8 +73,8 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=
         keep = points[:, 2] <= cut
     extent = float(np.max(hi[:dim] - lo[:dim])) or 1.0
     # the box spans some 0.7 of the window's width: squares a little wider than a spacing
-    # tile the plane in 2D, spheres a little narrower show their neighbours in 3D
-    point_px = float(np.clip((1.1 if dim == 2 else 0.9) * spacing / extent * 0.7 * WINDOW[0], 1.0, 40.0))
+    # tile the plane
+    square_px = float(np.clip(1.1 * np.quantile(spacing, COVER) / extent * 0.7 * WINDOW[0], 1.0, 40.0))
     try:
         # without a display VTK warns that X failed before it takes EGL or OSMesa: quiet here
         with pv.vtk_verbosity("off"):
@@ -86,11 +87,15 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=
         plotter.set_background("white")
         cloud = pv.PolyData(points[keep])
         cloud[label] = values[keep]
+        cloud["radius"] = 0.5 * spacing[keep]
         bounds = limits or (float(np.min(values)), float(np.max(values)))
-        plotter.add_mesh(cloud, scalars=label, cmap="viridis", clim=bounds, point_size=point_px,
-                         render_points_as_spheres=dim == 3,
-                         scalar_bar_args={"title": label, "color": "black", "vertical": True, "fmt": _format(bounds),
-                                          "position_x": 0.86, "position_y": 0.15, "height": 0.7})
+        style = {"point_size": square_px} if dim == 2 else {"style": "points_gaussian", "emissive": False,
+                                                           "render_points_as_spheres": True}
+        bar = {"title": label, "color": "black", "vertical": True, "fmt": _format(bounds), "position_x": 0.86,
+               "position_y": 0.15, "height": 0.7}
+        actor = plotter.add_mesh(cloud, scalars=label, cmap="viridis", clim=bounds, scalar_bar_args=bar, **style)
+        if dim == 3:
+            actor.mapper.scale_array = "radius"
         box = pv.Box(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], cut if dim == 3 else hi[2]))
         plotter.add_mesh(box.outline(), color="black", line_width=2)
         front = exact_front(problem, t)

@@ -28,7 +28,7 @@ def test_a_2d_animation_joins_both_densities_frame_by_frame(tmp_path, monkeypatc
 
     def fake_run(scene, backend, snapshots, on_frame):
         calls.append(snapshots)
-        state = {"pos": scene.pos, "rho": scene.rho, "kind": np.zeros(scene.n, np.int32)}
+        state = {"pos": scene.pos, "rho": scene.rho, "m": scene.m, "kind": np.zeros(scene.n, np.int32)}
         for k in range(snapshots):
             on_frame(dict(state, t=problem.t_end * (k + 1) / (snapshots + 1)))
         return {"state": state, "t": problem.t_end}
