@@ -85,3 +85,15 @@ def test_snapshots_are_an_xdmf_time_series(tmp_path):
         final = xr.open_dataset(out, engine="h5netcdf")
         assert np.allclose(np.sort(f["f3/points"][:, 0]), final.x.values)
         assert f["f0/rho"].shape == (800,)
+
+
+def test_snapshots_as_a_pvd_collection(tmp_path):
+    import meshio
+    out = tmp_path / "seed.nc"
+    assert main(["run", "sod-seed", "--backend", "cpu", "--snapshots", "2", "--series", "pvd", "--out", str(out)]) == 0
+    sets = ET.parse(tmp_path / "seed.pvd").getroot().findall("./Collection/DataSet")
+    assert [float(s.get("timestep")) for s in sets] == pytest.approx([0.2 / 3, 0.4 / 3, 0.2], rel=1e-12)
+    last = meshio.read(tmp_path / sets[-1].get("file"))
+    final = xr.open_dataset(out, engine="h5netcdf")
+    assert np.allclose(np.sort(last.points[:, 0]), final.x.values)
+    assert np.allclose(np.sort(last.point_data["rho"]), np.sort(final.rho.values))

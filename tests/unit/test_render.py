@@ -87,3 +87,14 @@ def test_snapshots_as_a_pvd_collection_read_back(tmp_path):
     assert np.allclose(last.point_data["velocity"][:, :2], frames[-1]["vel"].T)
     assert np.allclose(last.point_data["p"], (problem.gamma - 1) * frames[-1]["rho"] * frames[-1]["e"])
     assert {"rho", "e", "m", "h"} <= set(last.point_data)
+
+
+def test_without_pyvista_the_command_says_so_in_one_line(tmp_path, capsys, monkeypatch):
+    import sys
+    sol, _ = exact_solution("sedov-2d", 16)
+    run = write_netcdf(sol, tmp_path / "blast.nc")
+    monkeypatch.setitem(sys.modules, "pyvista", None)  # import pyvista now raises ImportError
+    assert main(["render", str(run)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "rendering needs pyvista" in err[0] and "pip install" in err[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["blast.nc"]
