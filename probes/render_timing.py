@@ -1,6 +1,6 @@
 """What a render and an animation cost on this machine: the exact Sedov 3D and Gresho
-solutions on lattices of about 1e5 and 1e6 particles, each drawn `--repeats` times to a
-PNG (pyvista off screen, studies.report.render), and a 40-frame GIF's cost: 40 renders
+solutions on lattices of about 1e5 and 1e6 particles (studies.io.solution.exact_on_lattice),
+each drawn `--repeats` times to a PNG (pyvista off screen, studies.report.render), and a 40-frame GIF's cost: 40 renders
 to images at that size plus joining and writing them. Prints a table (median, min, max)
 and writes a dataset.
 
@@ -17,25 +17,9 @@ import xarray as xr
 
 from studies import problems
 from studies.io.errors import script
-from studies.io.solution import make_solution, write_netcdf
+from studies.io.solution import exact_on_lattice, write_netcdf
 
 FRAMES = 40
-
-
-def lattice_solution(name, count):
-    """The exact solution of `name` at t_end on the cubic lattice of about `count`
-    particles over [-0.5, 0.5]^dim."""
-    problem = problems.load(name)
-    n = round(count ** (1.0 / problem.dim))
-    k = (np.arange(n) + 0.5) / n - 0.5
-    pos = np.array([a.ravel() for a in np.meshgrid(*[k] * problem.dim, indexing="ij")])
-    ex = problem.exact_at(pos, problem.t_end)
-    fields = {"rho": ex["rho"], "v": ex["v"], "p": ex["p"], "e": ex["e"], "m": ex["rho"] / n**problem.dim,
-              "h": np.full(pos.shape[1], 1.2 / n)}
-    for axis, row in zip("yz", pos[1:]):
-        fields[axis], fields[f"v{axis}"] = row, np.zeros_like(row)
-    return make_solution(pos[0], fields, t=problem.t_end, solver="sph", method={}, wall_s=0.0, steps=0,
-                         problem=name), problem
 
 
 def timed(fn, repeats):
@@ -60,7 +44,8 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         for name in ("sedov-3d", "gresho"):
             for size in args.sizes:
-                sol, problem = lattice_solution(name, size)
+                problem = problems.load(name)
+                sol = exact_on_lattice(problem, round(size ** (1.0 / problem.dim)))
                 n = sol.sizes["x"]
                 png = timed(lambda: render.render(sol, problem, Path(tmp) / "frame.png"), args.repeats)
                 pos, rho = positions(sol), sol["rho"].values

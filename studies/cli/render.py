@@ -43,8 +43,6 @@ def draw(sol, problem, field, out):
 
 
 def _render(args):
-    from studies.report.render import field_values
     sol, problem = open_run(args.run)
-    field_values(sol, args.field)  # a bad field is bad input before anything is drawn
     out = args.out or str(Path(args.run).with_name(f"{Path(args.run).stem}_{args.field}.png"))
     return draw(sol, problem, args.field, out)

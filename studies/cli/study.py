@@ -98,12 +98,9 @@ def _plot_run(path, out):
     """A run's profile against the exact solution, as `run --plot` draws it, from its
     netCDF (a card's run brought back, thinned or whole)."""
     import json
-    from studies import problems
-    import xarray as xr
+    from studies.cli.render import open_run
     from studies.report import plots
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        sol = ds.load()
-    problem = problems.load(sol.attrs["problem"])
+    sol, problem = open_run(path)
     method = json.loads(sol.attrs["method"]) if sol.attrs["solver"] == "sph" else {}
     n = sol.attrs.get("n_particles", sol.sizes["x"])
     label = f"{sol.attrs['solver']}, {n} {'particles' if sol.attrs['solver'] == 'sph' else 'cells'}"

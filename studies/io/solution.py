@@ -30,6 +30,24 @@ def sample(count, keep, seed=0):
     return np.sort(np.random.default_rng(seed).choice(count, keep, replace=False))
 
 
+def exact_on_lattice(problem, n, t=None):
+    """The exact solution of a 2D or 3D problem at t (default: t_end) at the centres of
+    an n^dim cubic lattice over its domain along every axis, as a particle Solution
+    (masses rho times the cell's volume, h 1.2 spacings): the reference itself, to draw or
+    to check a picture or a norm against."""
+    t = problem.t_end if t is None else t
+    a, b = problem.domain
+    axis = a + (np.arange(n) + 0.5) * (b - a) / n
+    pos = np.array([g.ravel() for g in np.meshgrid(*[axis] * problem.dim, indexing="ij")])
+    ex = problem.exact_at(pos, t)
+    vel = problem.velocity(pos, ex["v"])
+    fields = {"rho": ex["rho"], "v": vel[0], "p": ex["p"], "e": ex["e"], "m": ex["rho"] * ((b - a) / n) ** problem.dim,
+              "h": np.full(pos.shape[1], 1.2 * (b - a) / n)}
+    for k, axis_name in enumerate("yz"[:problem.dim - 1], start=1):
+        fields[axis_name], fields[f"v{axis_name}"] = pos[k], vel[k]
+    return make_solution(pos[0], fields, t=t, solver="exact", method={}, wall_s=0.0, steps=0, problem=problem.name)
+
+
 def positions(solution):
     """The points' positions (dim, N): x, and y, z where the solution has them."""
     return np.array([solution[a].values for a in "xyz" if a in solution])

@@ -1,7 +1,8 @@
 """Renders of 2D and 3D particle Solutions with pyvista (VTK), off screen: the particles
 coloured by a field with a labelled colour bar (in 2D squares that tile the plane, in 3D
-spheres as wide as each particle's own spacing (m / rho)^(1/3)), the box outlined, and the exact solution's shock (Sedov's front, Noh's shock) as a red circle
-where the problem has one. In 3D the half z > mid-box is cut away, so the interior shows
+spheres as wide as each particle's own spacing (m / rho)^(1/3)), the box outlined, and
+the exact solution's shock (Sedov's front, Noh's shock) as a red circle where the
+problem has one. In 3D the half z > mid-box is cut away, so the interior shows
 on the cut face, seen from above at a slant.
 
 pyvista is imported only here, when a render is asked for: without it, or without an
@@ -46,22 +47,22 @@ def field_values(sol, field):
     return sol[field].values
 
 
-def render(sol, problem, path, field="rho", limits=None, title=None):
+def render(sol, problem, path, field="rho"):
     """Draw a 2D or 3D Solution's particles coloured by `field` into the PNG `path`
-    (written atomically); `limits` (lo, hi) fixes the colour scale. Returns the path."""
+    (written atomically). Returns the path."""
     pos = positions(sol)
     if pos.shape[0] == 1:
-        raise InputError(f"render: a render needs a 2D or 3D Solution; {problem.name} has dim = 1 "
+        raise InputError(f"dim = 1: {problem.name} is 1D, and a render needs a 2D or 3D Solution "
                          "(sph-verify plot draws 1D profiles)")
     values = field_values(sol, field)
     spacing = volumes(sol) ** (1.0 / pos.shape[0])
-    return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path, limits, title)
+    return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path)
 
 
-def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=None):
-    """Draw particles at pos (dim, N), each `spacing` wide (N,), coloured by values into
-    the PNG `path` (written atomically), or, with no path, return the image (height,
-    width, 3)."""
+def draw(pos, values, spacing, t, problem, label, path=None, limits=None):
+    """Draw particles at pos (dim, N), each `spacing` wide (N,), coloured by values on
+    the colour scale `limits` (lo, hi; default: their range) into the PNG `path` (written
+    atomically), or, with no path, return the image (height, width, 3)."""
     dim = pos.shape[0]
     pv = _pyvista()
     points = np.zeros((pos.shape[1], 3))
@@ -99,7 +100,7 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None, title=
         box = pv.Box(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], cut if dim == 3 else hi[2]))
         plotter.add_mesh(box.outline(), color="black", line_width=2)
         front = exact_front(problem, t)
-        caption = title or f"{problem.name}, {label}, t = {t:.4g}"
+        caption = f"{problem.name}, {label}, t = {t:.4g}"
         if front is not None:
             z = cut + 1e-3 * extent if dim == 3 else 1e-3 * extent
             ring = pv.Polygon(center=(0.0, 0.0, z), radius=front, normal=(0.0, 0.0, 1.0), n_sides=256)

@@ -10,24 +10,13 @@ from PIL import Image
 
 from studies import problems
 from studies.cli import main
-from studies.io.solution import make_solution, write_netcdf
+from studies.io.solution import exact_on_lattice, make_solution, write_netcdf
 from studies.report import render, snapshots
 
 
 def exact_solution(name, n):
-    """The exact solution of a radial problem at t_end on an n^dim lattice over
-    [-0.5, 0.5]^dim, as a particle Solution (equal volumes)."""
     problem = problems.load(name)
-    k = (np.arange(n) + 0.5) / n - 0.5
-    pos = np.array([a.ravel() for a in np.meshgrid(*[k] * problem.dim, indexing="ij")])
-    ex = problem.exact_at(pos, problem.t_end)
-    volume = 1.0 / n**problem.dim
-    fields = {"rho": ex["rho"], "v": ex["v"] * 0.0, "p": ex["p"], "e": ex["e"], "m": ex["rho"] * volume,
-              "h": np.full(pos.shape[1], 1.2 / n)}
-    for axis, row in zip("yz", pos[1:]):
-        fields[axis], fields[f"v{axis}"] = row, np.zeros_like(row)
-    return make_solution(pos[0], fields, t=problem.t_end, solver="sph", method={}, wall_s=0.0, steps=0,
-                         problem=name), problem
+    return exact_on_lattice(problem, n), problem
 
 
 def pixels(path):
@@ -67,6 +56,12 @@ def test_render_command_writes_beside_the_run_and_refuses_a_bad_field(tmp_path, 
     assert sorted(p.name for p in tmp_path.iterdir()) == ["blast.nc"]
     assert main(["render", str(run), "--field", "p"]) == 0
     assert counts(pixels(tmp_path / "blast_p.png"))["drawn"] > 0.3
+    tube = write_netcdf(make_solution(np.linspace(0, 1, 5), {"rho": np.ones(5)}, t=0.1, solver="sph", method={},
+                                      wall_s=0.0, steps=1, problem="sod"), tmp_path / "tube.nc")
+    capsys.readouterr()
+    assert main(["render", str(tube)]) == 2
+    assert "dim = 1: sod is 1D" in capsys.readouterr().err
+    assert not (tmp_path / "tube_rho.png").exists()
 
 
 def test_snapshots_as_a_pvd_collection_read_back(tmp_path):
