@@ -18,7 +18,7 @@ import numba
 from sph import terms as T
 from sph.boundaries import BOUNDARY_MODES, make_boundary, wrap_mask
 from sph.neighbours import make_search
-from sph.pairs import ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, GAMMA, SWITCH_SIGMA, make_pairs
+from sph.pairs import ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, SWITCH_SIGMA, make_eos, make_pairs
 from sph.state import DONE, DT, DT_FAIL, DT_FLOOR, DT_MIN, FROZEN, NO_FAIL, STEPS, T as TIME, T_END
 
 # adaptive h: Newton iterations at most, and the relative change in h that ends them
@@ -41,6 +41,9 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     switch = "viscosity-switch" in terms
     adaptive = "adaptive-h" in terms
     pressure_energy = "pressure-energy" in terms
+    energy = "energy" in terms
+    gravity = "gravity" in terms
+    eos = make_eos(terms)
     modes = tuple(BOUNDARY_MODES[b] for b in boundaries)
     search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
     edges = make_boundary(dim, modes)
@@ -65,8 +68,11 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             om = 1.0 + hi / (dim * rs) * drs
             s.omega[i] = hi * dys / (dim * rs * om) if pressure_energy else om
         s.rho[i] = rs
-        s.p[i] = (g - 1.0) * ys if pressure_energy else T.pressure(rs, s.e[i], g)
-        s.c[i] = T.sound_speed(rs, s.p[i], g)
+        if pressure_energy:
+            s.p[i] = (g - 1.0) * ys
+            s.c[i] = T.sound_speed(rs, s.p[i], g)
+        else:
+            s.p[i], s.c[i] = eos(rs, s.e[i], s.par)
 
     def make_density_solver(jit, sums, any_busy):
         """The density pass for one particle, its sums taken by `sums(busy, i, hi, lane,
@@ -127,8 +133,14 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
 
     @numba.njit(inline="always")
     def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s):
-        """Particle i's rates and step limit from its pair sums."""
+        """Particle i's rates (gravity pulls along the last axis) and step limit from its
+        pair sums."""
         par = s.par
+        if gravity:
+            if dim == 2:
+                a1 -= par[G]
+            else:
+                a2 -= par[G]
         hi, rhoi, ci = s.h[i], s.rho[i], s.c[i]
         ai = s.alpha[i] if switch else par[ALPHA]
         alpha = par[ALPHA]
@@ -137,7 +149,8 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             s.acc[1, i] = a1
         if dim > 2:
             s.acc[2, i] = a2
-        s.de[i] = dei
+        if energy:
+            s.de[i] = dei
         if continuity:
             s.drho[i] = divi + drhoi
         if switch:
@@ -193,16 +206,16 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                 vel[d, i] += a * dt
                 s.acc_old[d, i] = a
             after_drift(i, s)
-            e[i] += s.de[i] * dt
-            s.de_old[i] = s.de[i]
+            if energy:
+                e[i] += s.de[i] * dt
+                s.de_old[i] = s.de[i]
             if switch:
                 s.alpha[i] += s.dalpha[i] * dt
                 s.dalpha_old[i] = s.dalpha[i]
             if continuity:
                 rho[i] += s.drho[i] * dt
                 s.drho_old[i] = s.drho[i]
-                s.p[i] = T.pressure(rho[i], e[i], s.par[GAMMA])
-                s.c[i] = T.sound_speed(rho[i], s.p[i], s.par[GAMMA])
+                s.p[i], s.c[i] = eos(rho[i], e[i], s.par)
 
     @body
     def correct(lo, hi, s):
@@ -225,16 +238,16 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                     code = 4
                 if not math.isfinite(pos[d, i]):
                     code = 3
-            e[i] += (s.de[i] - s.de_old[i]) * half
+            if energy:
+                e[i] += (s.de[i] - s.de_old[i]) * half
             if switch:  # clipped: one explicit step at a strong shock can overshoot alpha
                 s.alpha[i] = min(max(s.alpha[i] + (s.dalpha[i] - s.dalpha_old[i]) * half, s.par[ALPHA_MIN]),
                                  s.par[ALPHA])
-            if not (e[i] > 0.0 and math.isfinite(e[i])):
+            if energy and not (e[i] > 0.0 and math.isfinite(e[i])):
                 code = 2
             if continuity:
                 rho[i] += (s.drho[i] - s.drho_old[i]) * half
-                s.p[i] = T.pressure(rho[i], e[i], s.par[GAMMA])
-                s.c[i] = T.sound_speed(rho[i], s.p[i], s.par[GAMMA])
+                s.p[i], s.c[i] = eos(rho[i], e[i], s.par)
             if not (rho[i] > 0.0 and math.isfinite(rho[i])):
                 code = 1
             if code != 0:

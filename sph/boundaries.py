@@ -109,7 +109,10 @@ def make_boundary(dim, modes):
     @numba.njit(inline="always")
     def after_drift(i, s):
         """A drifted particle back into a periodic box (which the cell search assumes);
-        across an open end, fluid becomes buffer and buffer fluid."""
+        one that crossed a wall reflected back, its velocity along the wall's normal
+        reversed (mirror images repel less as a particle nears its own, and not at all
+        where the pressure is zero, as at a thin jet's tip); across an open end, fluid
+        becomes buffer and buffer fluid."""
         lo, hi = s.grid_f[wall_lo], s.grid_f[wall_hi]
         if s.kind[i] == FROZEN:
             if s.grid_f[open_end] != 0.0 and lo <= s.pos[0, i] <= hi:
@@ -118,6 +121,12 @@ def make_boundary(dim, modes):
         for k in range(dim):
             if (wrap >> k) & 1:  # a periodic axis's grid starts at its box's lower end
                 s.pos[k, i] = s.grid_f[k] + (s.pos[k, i] - s.grid_f[k]) % s.grid_f[2 * dim + k]
+            if (walled >> k) & 1:
+                side = s.grid_f[wall_lo + k] if s.pos[k, i] < s.grid_f[wall_lo + k] else (
+                    s.grid_f[wall_hi + k] if s.pos[k, i] > s.grid_f[wall_hi + k] else s.pos[k, i])
+                if side != s.pos[k, i]:
+                    s.pos[k, i] = 2.0 * side - s.pos[k, i]
+                    s.vel[k, i] = -s.vel[k, i]
         if s.grid_f[open_end] != 0.0 and not lo <= s.pos[0, i] <= hi:
             s.kind[i] = FROZEN
 

@@ -18,7 +18,7 @@ from sph.neighbours import LEVELS_MAX
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
-         "pressure-energy")
+         "pressure-energy", "tait-eos", "gravity")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -72,6 +72,9 @@ class Scene:
     alpha_min: float = 0.1      # viscosity switch: the floor alpha decays to
     switch_sigma: float = 0.1   # viscosity switch: decay rate in units of c / h
     eta: float = 1.2            # adaptive h: h = eta (m / rho)^(1 / dim)
+    rho0: float = 1.0           # tait-eos: the reference density
+    c0: float = 1.0             # tait-eos: the sound speed at rho0
+    g: float = 0.0              # gravity: its acceleration, downward along the last axis
     precision: str = "float64"  # storage of the fields not ACCUMULATED (PRECISIONS)
     frozen: np.ndarray = None
     name: str = "scene"
@@ -104,9 +107,12 @@ class Scene:
             a = getattr(self, name)
             if a.shape != (self.n,):
                 bad(f"{name}.shape", a.shape, f"must be ({self.n},)")
-            if not np.all(np.isfinite(a)) or np.any(a <= 0):
-                i = int(np.argmax(~(np.isfinite(a) & (a > 0))))
-                bad(f"{name}[{i}]", float(a[i]), "must be finite and > 0")
+            # without the energy equation e is carried along unused
+            ok = np.isfinite(a) & ((a > 0) if name != "e" or "energy" in self.terms else (a >= 0))
+            if not np.all(ok):
+                i = int(np.argmax(~ok))
+                bad(f"{name}[{i}]", float(a[i]), "must be finite and > 0" if name != "e" or "energy" in self.terms
+                    else "must be finite and >= 0")
         if not self.gamma > 1.0:
             bad("gamma", self.gamma, "must be > 1")
         if not self.t_end > 0.0:
@@ -120,6 +126,13 @@ class Scene:
                 bad(name, getattr(self, name), "must be >= 0")
         if not self.eta > 0.0:
             bad("eta", self.eta, "must be > 0")
+        for name in ("rho0", "c0"):
+            if not getattr(self, name) > 0.0:
+                bad(name, getattr(self, name), "must be > 0")
+        if not self.g >= 0.0:
+            bad("g", self.g, "must be >= 0 (gravity pulls down the last axis)")
+        if "gravity" in self.terms and self.dim == 1:
+            bad("terms", list(self.terms), "gravity pulls along the last axis of a 2D or 3D scene")
         if self.precision not in PRECISIONS:
             bad("precision", self.precision, f"must be one of {', '.join(PRECISIONS)}")
         if self.kernel not in KERNELS:
@@ -153,9 +166,17 @@ def check_terms(terms):
         bad(f"unknown term; known: {', '.join(TERMS)}", unknown[0])
     if sum(t in DENSITY_TERMS for t in terms) != 1:
         bad(f"need exactly one of {', '.join(DENSITY_TERMS)}")
-    for required in ("momentum", "energy"):
-        if required not in terms:
-            bad(f"gas dynamics needs {required!r}")
+    if "momentum" not in terms:
+        bad("needs 'momentum'")
+    if "tait-eos" in terms:
+        energy = "acts on the energy, which a liquid's Tait pressure does not depend on"
+        gas_only = {"energy": energy, "pressure-energy": energy, "artificial-conductivity": energy,
+                    "adaptive-h": "is built for a gas only"}
+        for term, why in gas_only.items():
+            if term in terms:
+                bad(f"{term} {why}")
+    elif "energy" not in terms:
+        bad("gas dynamics needs 'energy' (a liquid: 'tait-eos')")
     needs = {"density-diffusion": ("continuity-density", "acts on continuity-density only"),
              "adaptive-h": ("summation-density", "is solved with summation-density"),
              "pressure-energy": ("summation-density", "is built on summation-density"),
@@ -242,7 +263,7 @@ def initial_state(scene):
     grid_f, grid_i, ncells = _grid(scene)
     frozen = np.zeros(n, bool) if scene.frozen is None else np.asarray(scene.frozen, bool)
     rho = scene.rho.astype(np.float64)
-    p = (scene.gamma - 1.0) * rho * scene.e
+    p, c = eos_host(scene, rho, scene.e)
     ctl = np.zeros(S.CTL_SIZE)
     ctl[S.T_END] = scene.t_end
     ctl[S.DT_FLOOR] = 1e-9 * scene.t_end
@@ -252,7 +273,7 @@ def initial_state(scene):
         return np.zeros(shape, dtype)
 
     fields = {"pos": scene.pos, "vel": scene.vel, "m": scene.m, "h": scene.h, "rho": rho, "e": scene.e,
-              "p": p, "c": np.sqrt(scene.gamma * p / rho), "alpha": np.full(n, float(scene.alpha)),
+              "p": p, "c": c, "alpha": np.full(n, float(scene.alpha)),
               "omega": np.ones(n)}
     state = {k: np.array(v, field_dtype(k, scene.precision), copy=True) for k, v in fields.items()}
     state.update({
@@ -265,6 +286,16 @@ def initial_state(scene):
         "code": z(n, np.int64),
         "par": np.array([float(getattr(scene, name)) for name in PAR])})
     return {k: state[k] for k in STATE}
+
+
+def eos_host(scene, rho, e):
+    """(p, c) of the scene's equation of state, on the host."""
+    if "tait-eos" in scene.terms:
+        ratio = rho / scene.rho0
+        return (scene.rho0 * scene.c0**2 / scene.gamma * (ratio**scene.gamma - 1.0),
+                scene.c0 * ratio ** (0.5 * (scene.gamma - 1.0)))
+    p = (scene.gamma - 1.0) * rho * e
+    return p, np.sqrt(scene.gamma * p / rho)
 
 
 def field_dtype(field, precision):
@@ -325,8 +356,9 @@ OUTPUT = ("pid", "pos", "vel", "rho", "e", "p", "m", "h", "kind")
 def pressure(state, gamma, terms):
     """The pressure the scheme works with, per particle of an output state: with
     pressure-energy the smoothed one of the last density pass (its energies are the
-    step's predicted ones, O(dt^2) from the final ones), else (gamma - 1) rho e."""
-    if "pressure-energy" in terms:
+    step's predicted ones, O(dt^2) from the final ones), a liquid's from Tait's equation,
+    else (gamma - 1) rho e."""
+    if "pressure-energy" in terms or "tait-eos" in terms:
         return state["p"]
     return (gamma - 1.0) * state["rho"] * state["e"]
 

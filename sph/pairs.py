@@ -14,8 +14,22 @@ from sph.kernels import SUPPORT, make_kernel
 
 # par slots: the scene's parameters of the same names, read at run time
 PAR = ("gamma", "alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta", "alpha_min", "switch_sigma",
-       "eta")
-GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA = range(len(PAR))
+       "eta", "rho0", "c0", "g")
+GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA, RHO0, C0, G = range(len(PAR))
+
+
+def make_eos(terms):
+    """eos(rho, e, par) -> (p, c): Tait's liquid (tait-eos) or the gamma-law gas."""
+    if "tait-eos" in terms:
+        @numba.njit(inline="always")
+        def eos(rho, e, par):
+            return T.tait(rho, par[RHO0], par[C0], par[GAMMA])
+    else:
+        @numba.njit(inline="always")
+        def eos(rho, e, par):
+            p = T.pressure(rho, e, par[GAMMA])
+            return p, T.sound_speed(rho, p, par[GAMMA])
+    return eos
 
 
 def make_pairs(dim, kernel, terms, search, boundary):
@@ -27,6 +41,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
     divergence = "continuity-density" in terms or switch
     adaptive = "adaptive-h" in terms
     pressure_energy = "pressure-energy" in terms
+    # a liquid under gravity: wall images and density diffusion see the hydrostatic state
+    hydrostatic = "tait-eos" in terms and "gravity" in terms
+    top = dim - 1
     visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
     images, image_kind, separation, image_vel = (boundary.images, boundary.image_kind, boundary.separation,
@@ -75,6 +92,18 @@ def make_pairs(dim, kernel, terms, search, boundary):
         return rs, drs, ys, dys
 
     @numba.njit(inline="always")
+    def image_state(u, rz, s, i):
+        """Density, pressure and sound speed of a wall image of liquid particle u whose
+        height is particle i's less rz: u's state carried hydrostatically there, the
+        density by rho_u g dz / c_u^2 and the pressure by the pair's mean density times
+        g dz, the rule density diffusion takes as hydrostatic, so that walls hold a liquid
+        at rest under gravity (a plain mirror gives the image u's own pressure, and the
+        liquid settles into the floor until compression makes up the missing weight)."""
+        gdz = s.par[G] * (s.pos[top, u] - s.pos[top, i] + rz)
+        rho = s.rho[u] * (1.0 + gdz / (s.c[u] * s.c[u]))
+        return rho, s.p[u] + 0.5 * (s.rho[u] + rho) * gdz, s.c[u]
+
+    @numba.njit(inline="always")
     def force_sums(i, lane, lanes, s):
         """Particle i's pair sums for the forces: acceleration, de/dt, the diffusion part
         of drho/dt, sum m_j v_ij . grad W_ij, and the largest signal speed."""
@@ -119,7 +148,11 @@ def make_pairs(dim, kernel, terms, search, boundary):
                             continue
                         r = abs(r0) if dim == 1 else math.sqrt(d2)
                         # 1 / r, 1 / h_j (adaptive) or 1 / h_ij, and 1 / rho_j from one FP64 reciprocal
-                        rhoj = rho[u]
+                        rz = r1 if dim == 2 else r2
+                        if hydrostatic and mirror != 0:
+                            rhoj, pj, cj = image_state(u, rz, s, i)
+                        else:
+                            rhoj, pj, cj = rho[u], p[u], c[u]
                         hr = h[u] if adaptive else hij
                         rh = r * hr
                         inv = 1.0 / (rh * rhoj)
@@ -138,24 +171,26 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         vr = v0 * r0 + v1 * r1 + v2 * r2
                         if switch:  # beta scales with alpha, as Morris & Monaghan take it
                             aij = 0.5 * (ai + s.alpha[u])
-                            pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
+                            pij = visc(vr, d2, ci, cj, rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
                         else:
-                            pij = visc(vr, d2, ci, c[u], rhoi, rhoj, hij, alpha, beta, eps)
+                            pij = visc(vr, d2, ci, cj, rhoi, rhoj, hij, alpha, beta, eps)
                         if adaptive and pressure_energy:
                             pe = gm2 * ei * e[u]
                             gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
-                            coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / p[u] * fj + pij * f)
+                            coef = m[u] * (gi + pe * (1.0 - omega[u] / ei) / pj * fj + pij * f)
                             dei += m[u] * (gi + 0.5 * pij * f) * vr
                         elif adaptive:
-                            grj = p[u] * inv_rhoj * inv_rhoj / omega[u]
+                            grj = pj * inv_rhoj * inv_rhoj / omega[u]
                             coef = m[u] * (gri * fi + grj * fj + pij * f)
                             dei += m[u] * (gri * fi + 0.5 * pij * f) * vr
                         elif pressure_energy:
                             pe = gm2 * ei * e[u]
-                            coef = m[u] * (pe * (inv_pi + 1.0 / p[u]) + pij) * f
+                            coef = m[u] * (pe * (inv_pi + 1.0 / pj) + pij) * f
                             dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
+                        elif hydrostatic and mirror != 0:  # a wall pushes a liquid and never pulls it in
+                            coef = m[u] * (max(pri + pj * inv_rhoj * inv_rhoj, 0.0) + pij) * f
                         else:
-                            coef = m[u] * (pri + p[u] * inv_rhoj * inv_rhoj + pij) * f
+                            coef = m[u] * (pri + pj * inv_rhoj * inv_rhoj + pij) * f
                             dei += 0.5 * coef * vr
                         a0 -= coef * r0
                         if dim > 1:  # r1 = 0 is no zero to the compiler: 0 * inf is NaN
@@ -163,12 +198,19 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         if dim > 2:
                             a2 -= coef * r2
                         if conductivity:
-                            dei += m[u] * T.price_conductivity(ei, e[u], pi, p[u], rhoi, rhoj, alpha_u) * f * r
+                            dei += m[u] * T.price_conductivity(ei, e[u], pi, pj, rhoi, rhoj, alpha_u) * f * r
                         if divergence:
                             divi += m[u] * f * vr
                         if diffusion:
-                            drhoi += delta * hij * (ci + c[u]) * m[u] * inv_rhoj * (rhoi - rhoj) * f
-                        sig = T.signal_velocity(ci, c[u], vr * inv_r)
+                            if hydrostatic:
+                                # only the departure from the hydrostatic state diffuses: its
+                                # pressure jump, -rho g dz to second order, in density units
+                                cij = 0.5 * (ci + cj)
+                                jump = (pi - pj + 0.5 * (rhoi + rhoj) * par[G] * rz) / (cij * cij)
+                            else:
+                                jump = rhoi - rhoj
+                            drhoi += delta * hij * (ci + cj) * m[u] * inv_rhoj * jump * f
+                        sig = T.signal_velocity(ci, cj, vr * inv_r)
                         vsig = sig if sig > vsig else vsig  # max() orders NaNs too, some eight instructions
         return a0, a1, a2, dei, drhoi, divi, vsig
 

@@ -1,6 +1,6 @@
-"""The terms of SPH gas dynamics as pair and particle formulas (Monaghan 1992): the
-equation of state, artificial viscosity and conductivity, the signal speed; plain numba
-functions, compiled for both backends."""
+"""The terms of SPH as pair and particle formulas: the gas's and a liquid's equations of
+state, artificial viscosity (Monaghan 1992) and conductivity, the signal speed; plain
+numba functions, compiled for both backends."""
 import math
 
 import numba
@@ -14,6 +14,16 @@ def pressure(rho, e, gamma):
 @numba.njit(inline="always")
 def sound_speed(rho, p, gamma):
     return math.sqrt(gamma * p / rho)
+
+
+@numba.njit(inline="always")
+def tait(rho, rho0, c0, gamma):
+    """Pressure and sound speed of a weakly compressible liquid (Cole's form of Tait's
+    equation): p = B ((rho / rho0)^gamma - 1), B = rho0 c0^2 / gamma, so that c = c0 at
+    rho0 and c^2 = dp/drho = c0^2 (rho / rho0)^(gamma - 1)."""
+    ratio = rho / rho0
+    power = ratio ** (gamma - 1.0)
+    return rho0 * c0 * c0 / gamma * (power * ratio - 1.0), c0 * math.sqrt(power)
 
 
 @numba.njit(inline="always")

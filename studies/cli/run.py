@@ -40,6 +40,8 @@ def _run(args, report):
     for flag in ("map", "render"):
         if getattr(args, flag) and problem.dim == 1:
             raise InputError(f"--{flag}: needs a 2D or 3D problem; {problem.name} has dim = 1")
+    if problem.kind == "liquid":
+        return _run_liquid(problem, method, args)
     if args.animate:
         if Path(args.animate).suffix.lower() != ".gif":
             raise InputError(f"--animate = {args.animate!r}: the animation is a GIF (name it NAME.gif)")
@@ -71,3 +73,32 @@ def _run(args, report):
         path = write(result["frames"] + [dict(result["state"], t=result["t"])], problem, method["terms"], args.out)
         print(f"wrote {path}")
     return code
+
+
+def _run_liquid(problem, method, args):
+    """A liquid scene: its probes against their references, the figure of them (--plot)."""
+    for flag in ("animate", "map"):
+        if getattr(args, flag):
+            raise InputError(f"--{flag}: not for a liquid scene ({problem.name}); --render draws its particles")
+    if args.snapshots:
+        raise InputError(f"--snapshots: not for a liquid scene ({problem.name}); its probes are series in --out")
+    from sph.engine import SimulationError
+    from studies.report import liquid as report
+    from studies.run.liquid import run_liquid
+    try:
+        sol, result = run_liquid(problem, method, backend=args.backend)
+    except SimulationError as err:
+        raise FloatingPointError(str(err)) from None
+    print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
+    print(f"{problem.name}: {sol.attrs['n_fluid']} particles (n = {method['n']}, {scenes.density_of(method)} density), "
+          f"steps={sol.attrs['steps']}, time loop {sol.attrs['wall_s']:.2f} s")
+    print(report.summary(sol, problem))
+    if args.plot:
+        label = f"sph, n = {method['n']}"
+        print(f"wrote {report.figure({label: sol}, problem, args.plot)}")
+    if args.out:
+        from studies.io.solution import write_netcdf
+        print(f"wrote {write_netcdf(sol, args.out)}")
+    if args.render:
+        from studies.cli.render import draw
+        return draw(sol, problem, "p", args.render)

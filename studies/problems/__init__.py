@@ -12,6 +12,7 @@ from studies.problems.base import COMMON, Problem, common
 from studies.problems.density_wave import DensityWave
 from studies.problems.implosion import Implosion
 from studies.problems.isentropic import IsentropicVortex
+from studies.problems.liquid import Liquid
 from studies.problems.piecewise import Piecewise
 from studies.problems.riemann import Riemann
 from studies.problems.sedov import Sedov
@@ -19,7 +20,8 @@ from studies.problems.square import Square
 from studies.problems.vortex import Vortex
 
 CATALOG = Path(__file__).parent
-KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square, IsentropicVortex)}
+KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square, IsentropicVortex,
+                                         Liquid)}
 
 
 def parse(data, name="<problem>"):

@@ -174,6 +174,10 @@ class Problem:
         """The particles' specific energies, given those of the initial state."""
         return e
 
+    def constants(self):
+        """The engine constants of the physics besides gamma (sph.engine.Scene: rho0, c0, g)."""
+        return {}
+
     radial = False  # whether the reference depends on the distance from the origin, not x
     fills_box = False  # whether its particles fill a box (box_lattice): lattice = "close-packed" or "glass"
 

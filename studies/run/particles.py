@@ -14,15 +14,18 @@ def totals(m, vel, e):
 
 def drifts(scene, state):
     """Relative changes of the fluid's mass, momentum and energy over the run (momentum
-    relative to sum m |v| + sum m c, since the total can be zero)."""
+    relative to sum m |v| + sum m c, since the total can be zero; energy only where the
+    scene solves its equation: a liquid's is not a total without the potential and elastic
+    parts)."""
     fluid0 = ~scene.frozen if scene.frozen is not None else np.ones(scene.n, bool)
     fluid = state["kind"] == 0
     before = totals(scene.m[fluid0], scene.vel[:, fluid0], scene.e[fluid0])
     after = totals(state["m"][fluid], state["vel"][:, fluid], state["e"][fluid])
-    c = np.sqrt(scene.gamma * (scene.gamma - 1.0) * scene.e[fluid0])
+    c = engine.eos_host(scene, scene.rho[fluid0], scene.e[fluid0])[1]
     scale = {"mass": before["mass"], "energy": before["energy"],
              "momentum": float(np.sum(scene.m[fluid0] * (np.abs(scene.vel[0][fluid0]) + c)))}
-    return {f"{k}_drift": (after[k] - before[k]) / scale[k] for k in before}
+    kept = before if "energy" in scene.terms else ("mass", "momentum")
+    return {f"{k}_drift": (after[k] - before[k]) / scale[k] for k in kept}
 
 
 def to_solution(result, problem, method, scene):

@@ -1,0 +1,46 @@
+"""Measured series of the 2D dam break (reference/data: each file's header names its
+source, geometry, units and time scale), in the dimensionless forms the papers use:
+the surge front Z / L against T = t sqrt(2 g / L) (L the column's width), and the wall
+pressure p / (rho g H) against T = t sqrt(g / H) (H the water height)."""
+from pathlib import Path
+
+import numpy as np
+
+DATA = Path(__file__).parent / "data"
+
+
+def _table(name):
+    """The file's rows as a structured array, its '#' header block skipped."""
+    lines = [line for line in (DATA / name).read_text().splitlines() if line and not line.startswith("#")]
+    return np.genfromtxt(lines, delimiter=",", names=True, dtype=None, encoding=None)
+
+
+def surge_front():
+    """{label: (T, Z / L)}: Koshizuka & Oka's experiment and MPS run, and Martin & Moyce's
+    two column sizes (n^2 = 2, the same column shape)."""
+    ko = _table("dambreak2d_koshizuka_oka_1996_surge_front.csv")
+    mm = _table("dambreak2d_martin_moyce_1952_surge_front.csv")
+    out = {"Koshizuka & Oka 1996": ko[ko["kind"] == "experiment"],
+           "Koshizuka & Oka 1996 (MPS)": ko[ko["kind"] == "MPS_simulation"]}
+    for size in np.unique(mm["a_in"]):
+        out[f"Martin & Moyce 1952 (a = {size:g} in)"] = mm[mm["a_in"] == size]
+    return {label: (np.asarray(d["T"], float), np.asarray(d[d.dtype.names[-1]], float)) for label, d in out.items()}
+
+
+EXPERIMENTS = ("Koshizuka & Oka 1996", "Martin & Moyce 1952 (a = 1.125 in)", "Martin & Moyce 1952 (a = 2.25 in)")
+
+
+def wall_pressure():
+    """{probe: {label: (T, p / (rho g H))}}: Buchner's experiment (P1 as PySPH digitised
+    it, sorted by time; P1 and P2 on the common time axis of Marrone et al.) and Marrone
+    et al.'s delta-SPH runs at H / dx = 40, 80, 320 (numerical)."""
+    buchner = _table("dambreak2d_buchner2002_pressure_pysph.csv")
+    order = np.argsort(buchner["T"], kind="stable")
+    marrone = _table("dambreak2d_marrone2011_deltasph_pressure_trixi.csv")
+    out = {"P1": {"Buchner 2002": (buchner["T"][order], buchner["p_over_rhogH"][order])}, "P2": {}}
+    for probe in ("P1", "P2"):
+        rows = marrone[marrone["probe"] == probe]
+        out[probe]["Buchner 2002 (Marrone's axis)"] = (rows["T"], rows["p_exp_interp"])
+        for k in (40, 80, 320):
+            out[probe][f"Marrone 2011 delta-SPH, H/dx = {k}"] = (rows["T"], rows[f"p_h{k}"])
+    return out

@@ -1,0 +1,141 @@
+"""A liquid run against its references: the hydrostatic tank's pressure and drift, the
+dam break's surge front against Koshizuka & Oka and Martin & Moyce, its wall pressure
+against Buchner's experiment; numbers and figures."""
+import numpy as np
+
+from reference import experiments
+from studies.io.solution import positions
+
+# the first impact at Buchner's P1: T = t sqrt(g / H) from the surge's arrival (2.3 in
+# the experiment) to before the plunging jet's return (past 4.5)
+FIRST_IMPACT = (2.0, 3.5)
+
+
+def hydrostatic(sol):
+    """Pressure error relative to rho0 g H, more than two spacings below the surface,
+    against rho0 g (H - height): its largest and median; the largest drift in spacings,
+    of all particles and of those that started more than two spacings below the surface."""
+    height = positions(sol)[-1]
+    rho0, g, H, dx = (sol.attrs[k] for k in ("rho0", "g", "H", "dx"))
+    deep = height < H - 2.0 * dx
+    err = np.abs(sol["p"].values[deep] - rho0 * g * (H - height[deep])) / (rho0 * g * H)
+    return {"p_max": float(err.max()), "p_median": float(np.median(err)), "drift_max": float(sol.attrs["drift_max"]),
+            "drift_max_deep": float(sol.attrs["drift_max_deep"])}
+
+
+def front(sol):
+    """(T, Z / L) of the run: T = t sqrt(2 g / L)."""
+    L, g = sol.attrs["L"], sol.attrs["g"]
+    return sol["time"].values * np.sqrt(2.0 * g / L), sol["front_x"].values / L
+
+
+def front_errors(sol):
+    """{experiment: (largest, mean) relative error of Z / L} over the measured times the
+    run covers (T > 0: at T = 0 the front is the column's edge by construction)."""
+    T, Z = front(sol)
+    out = {}
+    for label in experiments.EXPERIMENTS:
+        t_exp, z_exp = experiments.surge_front()[label]
+        keep = (t_exp > 0.0) & (t_exp <= T[-1])
+        if keep.any():
+            rel = np.abs(np.interp(t_exp[keep], T, Z) - z_exp[keep]) / z_exp[keep]
+            out[label] = (float(rel.max()), float(rel.mean()))
+    return out
+
+
+def pressure(sol, probe):
+    """(T, p / (rho0 g H)) at a probe: T = t sqrt(g / H)."""
+    H, g, rho0 = sol.attrs["H"], sol.attrs["g"], sol.attrs["rho0"]
+    return sol["time"].values * np.sqrt(g / H), sol[f"p_{probe}"].values / (rho0 * g * H)
+
+
+def first_peak(T, p):
+    """(T, value) of the largest pressure over FIRST_IMPACT."""
+    keep = (T >= FIRST_IMPACT[0]) & (T <= FIRST_IMPACT[1])
+    k = int(np.argmax(np.where(keep, p, -np.inf)))
+    return float(T[k]), float(p[k])
+
+
+def peak_errors(sol, probe="P1"):
+    """The run's first impact peak at a probe against Buchner's: (T, value) of each and
+    the relative errors of the time and the value."""
+    run = first_peak(*pressure(sol, probe))
+    measured = first_peak(*experiments.wall_pressure()[probe]["Buchner 2002 (Marrone's axis)"])
+    return {"run": run, "measured": measured, "time_error": abs(run[0] - measured[0]) / measured[0],
+            "value_error": abs(run[1] - measured[1]) / measured[1]}
+
+
+def summary(sol, problem):
+    """Lines a person reads after a run."""
+    lines = []
+    if problem.at_rest:
+        e = hydrostatic(sol)
+        lines.append(f"pressure against rho0 g (H - height), deeper than 2 spacings: largest {e['p_max']:.2%}, "
+                     f"median {e['p_median']:.2%} of rho0 g H; largest drift {e['drift_max']:.3f} spacings "
+                     f"({e['drift_max_deep']:.3f} deeper than 2 spacings)")
+    elif "p_P1" in sol:
+        for probe in problem.probes:
+            e = peak_errors(sol, probe)
+            lines.append(f"{probe} first impact: T = {e['run'][0]:.3f}, p / (rho g H) = {e['run'][1]:.3f}; Buchner "
+                         f"T = {e['measured'][0]:.3f}, {e['measured'][1]:.3f} (time {e['time_error']:.1%}, "
+                         f"peak {e['value_error']:.1%} off)")
+    else:
+        for label, (worst, mean) in front_errors(sol).items():
+            lines.append(f"surge front against {label}: largest {worst:.1%}, mean {mean:.1%} off")
+    lines.append(f"mass drift {sol.attrs['mass_drift']:.1e}; particles outside the tank: {sol.attrs['escaped']}")
+    return "\n".join(lines)
+
+
+def figure(solutions, problem, path):
+    """The figure of a liquid problem, one curve per labelled Solution: hydrostatic
+    pressure against height, the surge front against the experiments, or the pressure at
+    each probe against Buchner's and Marrone's."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from studies.io.atomic import replacing
+
+    probes = list(problem.probes) if not problem.at_rest and problem.probes else []
+    fig, axes = plt.subplots(1, max(1, len(probes)), figsize=(6.4 * max(1, len(probes)), 4.4), squeeze=False)
+    axes = axes[0]
+    if problem.at_rest:
+        ax = axes[0]
+        for label, sol in solutions.items():
+            height = positions(sol)[-1]
+            ax.plot(sol["p"] / (problem.rho0 * problem.g * problem.H), height / problem.H, ".", ms=2, label=label)
+        z = np.linspace(0.0, 1.0, 50)
+        ax.plot(1.0 - z, z, "k-", lw=1, label="rho0 g (H - height)")
+        ax.set(xlabel="p / (rho0 g H)", ylabel="height / H", title=f"{problem.name} at t sqrt(g/H) = "
+               f"{problem.t_end * np.sqrt(problem.g / problem.H):.0f}")
+    elif probes:
+        measured = experiments.wall_pressure()
+        for ax, probe in zip(axes, probes):
+            for label, (T, p) in measured[probe].items():
+                style = dict(color="k", lw=1) if label.startswith("Buchner") else dict(lw=0.8, alpha=0.6)
+                if label == "Buchner 2002":
+                    ax.plot(T, p, "k.", ms=3, label=label)
+                elif label.startswith("Buchner"):
+                    ax.plot(T, p, "-", label=label + " (experiment)", **style)
+                else:
+                    ax.plot(T, p, "--", label=label, **style)
+            for label, sol in solutions.items():
+                ax.plot(*pressure(sol, probe), lw=1.4, label=label)
+            ax.set(xlabel="T = t sqrt(g / H)", ylabel="p / (rho g H)", title=f"{problem.name}: {probe}",
+                   xlim=(0.0, problem.t_end * np.sqrt(problem.g / problem.H)))
+    else:
+        ax = axes[0]
+        for label, (T, Z) in experiments.surge_front().items():
+            ax.plot(T, Z, "o" if "MPS" not in label else "x", ms=4, mfc="none", label=label)
+        for label, sol in solutions.items():
+            ax.plot(*front(sol), lw=1.4, label=label)
+        ax.set(xlabel="T = t sqrt(2 g / L)", ylabel="Z / L (surge front)", title=f"{problem.name}: surge front",
+               xlim=(0.0, problem.t_end * np.sqrt(2.0 * problem.g / problem.L) * 1.05), ylim=(0.9, 4.2))
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=130, format="png")
+    plt.close(fig)
+    return path

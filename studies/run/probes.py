@@ -1,0 +1,72 @@
+"""Probes of a liquid run, sampled from its frames as the run goes: the surge front, the
+pressure at named points and the water height along named vertical lines; the series
+become variables of the Solution along `time` (front_x, p_<probe>, h_<gauge>).
+
+Pressure at a point: the kernel-weighted (Shepard) mean of the liquid's pressure over a
+support around it, sum_j p_j W_j V_j / sum_j W_j V_j, so that a point on a wall, with
+liquid on one side only, reads the liquid beside it. Water height along a line: the
+highest point where the liquid's kernel sum, sum_j V_j W_j, is at least one half (the
+free surface lies where the support is half filled). Front: the largest x of the liquid
+plus half a spacing, so that it starts at the column's width."""
+import numba
+import numpy as np
+from scipy.spatial import cKDTree
+
+from sph.kernels import SUPPORT, make_kernel
+
+
+def _weights(kernel, dim):
+    w, _ = make_kernel(kernel, dim)
+
+    @numba.njit(cache=False)
+    def weights(r, x):
+        out = np.empty(r.size)
+        for k in range(r.size):
+            out[k] = w(r[k], x)
+        return out
+
+    return weights
+
+
+class Recorder:
+    """Call it with each frame (a host state with t); `series()` gives the Dataset
+    variables. `h` is the run's smoothing length, `dx` the lattice spacing."""
+
+    def __init__(self, problem, scene, dx):
+        self.problem, self.dx, self.dim = problem, dx, problem.dim
+        self.h = float(np.max(scene.h))
+        self.weights = _weights(scene.kernel, self.dim)
+        top = problem.box[-1][1]
+        self.heights = np.arange(0.0, top + 0.25 * dx, 0.25 * dx)
+        self.t, self.front, self.p, self.height = [], [], {k: [] for k in problem.probes}, \
+            {k: [] for k in problem.gauges}
+
+    def __call__(self, frame):
+        liquid = frame["kind"] == 0
+        pos = frame["pos"][:, liquid]
+        volume = frame["m"][liquid] / frame["rho"][liquid]
+        tree = cKDTree(pos.T)
+        reach = SUPPORT * self.h
+        self.t.append(float(frame["t"]))
+        self.front.append(float(pos[0].max()) + 0.5 * self.dx)
+        for name, point in self.problem.probes.items():
+            near = tree.query_ball_point(point, reach)
+            w = self.weights(np.linalg.norm(pos[:, near].T - np.asarray(point), axis=1), 1.0 / self.h) * volume[near]
+            self.p[name].append(float(np.sum(w * frame["p"][liquid][near]) / np.sum(w)) if np.sum(w) > 0 else 0.0)
+        for name, where in self.problem.gauges.items():
+            line = np.column_stack([np.broadcast_to(np.asarray(where), (self.heights.size, self.dim - 1)),
+                                    self.heights])
+            filled = np.zeros(self.heights.size)
+            for k, near in enumerate(tree.query_ball_point(line, reach)):
+                if near:
+                    r = np.linalg.norm(pos[:, near].T - line[k], axis=1)
+                    filled[k] = np.sum(self.weights(r, 1.0 / self.h) * volume[near])
+            wet = np.flatnonzero(filled >= 0.5)
+            self.height[name].append(float(self.heights[wet[-1]]) if wet.size else 0.0)
+
+    def series(self):
+        """{name: (("time",), values)} and the time coordinate."""
+        out = {"front_x": (("time",), np.array(self.front))}
+        out.update({f"p_{k}": (("time",), np.array(v)) for k, v in self.p.items()})
+        out.update({f"h_{k}": (("time",), np.array(v)) for k, v in self.height.items()})
+        return out, {"time": np.array(self.t)}
