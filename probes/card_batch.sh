@@ -6,7 +6,8 @@
 # main before levels, 5e32043, with probes/ copied in; ~560 s); for the 2D/3D work: part 6 (the current
 # search against .base and CUDA against its CPU twin on 2D/3D scenes, ~200 s), then 3
 # (Sedov 3D and Noh 2D/3D at the issue's sizes, ~350 s), 5 (the Sedov 3D study, ~270 s),
-# 4 (the radial problems with adaptive h). The 1D performance parts: 0 (the most wanted of
+# 4 (the radial problems with adaptive h); for the liquids: part 8 (CUDA against the CPU
+# twin, the finest dam breaks and the 3D tank, ~560 s). The 1D performance parts: 0 (the most wanted of
 # 1 and 2 in ~350 s), 1 (CUDA against the CPU twin, the step split; SPLIT_N=1e7 shortens
 # it), 2 (the grid loop and its candidates, ncu, classic Sod).
 # Copies that go along, made beforehand and named in the run's carry with ".whl" (the
@@ -134,5 +135,14 @@ ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosit
 (time timeout 300 python3 -m probes.radial_runs $OUT/levels --keep 12000 $ADAPT noh-3d:40 noh-3d:64 noh-3d:100 noh-3d:128) > $OUT/noh3d_levels.log 2>&1; snap
 (cd .base && PYTHONPATH=/tmp/site:. timeout 90 python3 -m probes.radial_runs $OUT/base --keep 1000 $ADAPT noh-3d:40) > $OUT/base.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 7, not '$1'" >&2; exit 2 ;;
+8)
+# liquids: CUDA against its CPU twin on the tank and dam-break scenes (2D and 3D), then
+# the dam breaks at the finest spacings (H/160, H/320 for Koshizuka & Oka's front, H/80,
+# H/160 for Buchner's P1) and the 3D tank, each run's Solution with its probe series
+(time timeout 220 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=hydrostatic-2d --scene=dam-break-2d --scene=dam-break-2d-buchner --scene=hydrostatic-3d) > $OUT/check.log 2>&1; snap
+for run in dam-break-2d:80 dam-break-2d:160 dam-break-2d-buchner:160 dam-break-2d-buchner:320 hydrostatic-3d:20 hydrostatic-3d:40; do
+  timeout 120 python3 -m studies.cli run ${run%:*} --n ${run#*:} --backend cuda --out $OUT/${run%:*}-n${run#*:}.nc > $OUT/${run%:*}-n${run#*:}.log 2>&1; snap
+done
+;;
+*) echo "card_batch.sh: part must be 0 to 8, not '$1'" >&2; exit 2 ;;
 esac

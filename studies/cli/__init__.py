@@ -24,7 +24,7 @@ def _version():
 
 
 def build_parser():
-    from studies.cli import bench, reference, render, report, run, seed, study
+    from studies.cli import bench, liquids, reference, render, report, run, seed, study
     parser = argparse.ArgumentParser(prog="sph-verify", description=__doc__)
     parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -35,6 +35,7 @@ def build_parser():
     report.add_parser(sub)
     render.add_parser(sub)
     bench.add_parsers(sub)
+    liquids.add_parser(sub)
     return parser
 
 

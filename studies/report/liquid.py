@@ -18,8 +18,12 @@ def hydrostatic(sol):
     height = positions(sol)[-1]
     rho0, g, H, dx = (sol.attrs[k] for k in ("rho0", "g", "H", "dx"))
     deep = height < H - 2.0 * dx
-    err = np.abs(sol["p"].values[deep] - rho0 * g * (H - height[deep])) / (rho0 * g * H)
-    return {"p_max": float(err.max()), "p_median": float(np.median(err)), "drift_max": float(sol.attrs["drift_max"]),
+    signed = (sol["p"].values[deep] - rho0 * g * (H - height[deep])) / (rho0 * g * H)
+    err = np.abs(signed)
+    # the scatter about the error's own linear trend in height: particle noise, apart from
+    # a smooth bias
+    noise = signed - np.polyval(np.polyfit(height[deep], signed, 1), height[deep])
+    return {"p_max": float(err.max()), "p_median": float(np.median(err)), "p_noise": float(np.std(noise)), "drift_max": float(sol.attrs["drift_max"]),
             "drift_max_deep": float(sol.attrs["drift_max_deep"])}
 
 
@@ -41,6 +45,15 @@ def front_errors(sol):
             rel = np.abs(np.interp(t_exp[keep], T, Z) - z_exp[keep]) / z_exp[keep]
             out[label] = (float(rel.max()), float(rel.mean()))
     return out
+
+
+def front_mps_error(sol):
+    """The largest relative error of Z / L against Koshizuka & Oka's MPS run (numerical,
+    inviscid as this one), over its times the run covers."""
+    T, Z = front(sol)
+    t_mps, z_mps = experiments.surge_front()["Koshizuka & Oka 1996 (MPS)"]
+    keep = (t_mps > 0.0) & (t_mps <= T[-1])
+    return float(np.max(np.abs(np.interp(t_mps[keep], T, Z) - z_mps[keep]) / z_mps[keep]))
 
 
 def pressure(sol, probe):
@@ -71,7 +84,7 @@ def summary(sol, problem):
     if problem.at_rest:
         e = hydrostatic(sol)
         lines.append(f"pressure against rho0 g (H - height), deeper than 2 spacings: largest {e['p_max']:.2%}, "
-                     f"median {e['p_median']:.2%} of rho0 g H; largest drift {e['drift_max']:.3f} spacings "
+                     f"median {e['p_median']:.2%}, noise {e['p_noise']:.2%} of rho0 g H; largest drift {e['drift_max']:.3f} spacings "
                      f"({e['drift_max_deep']:.3f} deeper than 2 spacings)")
     elif "p_P1" in sol:
         for probe in problem.probes:
@@ -82,6 +95,7 @@ def summary(sol, problem):
     else:
         for label, (worst, mean) in front_errors(sol).items():
             lines.append(f"surge front against {label}: largest {worst:.1%}, mean {mean:.1%} off")
+        lines.append(f"surge front against Koshizuka & Oka's MPS run: largest {front_mps_error(sol):.1%} off")
     lines.append(f"mass drift {sol.attrs['mass_drift']:.1e}; particles outside the tank: {sol.attrs['escaped']}")
     return "\n".join(lines)
 

@@ -31,6 +31,7 @@ CASES = {
     "sod-float32": ("sod", {"n": 100, "precision": "float32"}, "summation", 3),
     "sod-tiny": ("sod", {"n": 80}, "summation", 3),
     "plane-2d": (None, {}, "summation", 3),
+    "dam-break-liquid": ("dam-break-2d", {"n": 6}, "continuity", 3),
 }
 
 # cases whose particles are put out of cell order after init, so that the first step's
@@ -41,7 +42,7 @@ SHUFFLED = ("walls-summation", "sod-tiny")
 GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
          "walls-summation": GRID + ("cuda-grid-stamped",), "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
-         "sod-tiny": ("cuda-fallback",), "plane-2d": GRID}
+         "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID}
 
 
 def _plane_2d():

@@ -1,0 +1,18 @@
+"""`sph-verify liquids --out DIR`: the liquid study (studies.run.liquid_study)."""
+from studies.run import liquid_study
+
+
+def add_parser(sub):
+    lq = sub.add_parser("liquids", help="the hydrostatic tank and the 2D dam breaks against their references")
+    lq.add_argument("--out", required=True, help="folder for runs/, liquids.nc, summary.md and the figures")
+    lq.add_argument("--n", type=int, nargs="+", help="particle counts across the column for every scene "
+                    "(default: each scene's H/40, H/80, H/160)")
+    lq.add_argument("--density", nargs="+", choices=liquid_study.DENSITIES, default=list(liquid_study.DENSITIES),
+                    help="density methods (default: both; the others run at the middle resolution)")
+    lq.add_argument("--backend", default="auto", help="auto | cpu | cuda (default: %(default)s)")
+    lq.set_defaults(func=_run)
+
+
+def _run(args):
+    table = liquid_study.run(args.out, liquid_study.parse_plan(args.n), tuple(args.density), args.backend)
+    print(liquid_study.markdown(table), end="")

@@ -1,0 +1,140 @@
+"""The liquid study: the hydrostatic tank and the 2D dam breaks at several resolutions
+(and with summation density beside continuity density), each run's Solution kept in
+RUNS/<scene>-n<n>-<density>.nc, so an interrupted study resumes where it stopped; then
+one table (liquids.nc, summary.md) and the figures against the references."""
+from pathlib import Path
+import time
+
+import numpy as np
+import xarray as xr
+
+from studies import scenes
+from studies.io.atomic import replacing
+from studies.io.errors import InputError
+from studies.io.solution import write_netcdf
+from studies.report import liquid as report
+from studies.run.liquid import run_liquid
+
+# the resolutions of the issue's targets: the dam break's spacing H/40, H/80, H/160 is
+# n = 20, 40, 80 across Koshizuka & Oka's column (half as wide as high) and 40, 80, 160
+# across Buchner's (twice as wide as high); the tank's n = 20, 40, 80 is 20 to 80 across 1 m
+PLAN = {"hydrostatic-2d": (20, 40, 80), "dam-break-2d": (20, 40, 80), "dam-break-2d-buchner": (40, 80, 160)}
+DENSITIES = ("continuity", "summation")
+
+
+def cases(plan, densities):
+    """(scene, n, density) of the study: every resolution with continuity density, the
+    coarsest but one (the middle) with each other density too."""
+    out = []
+    for name, ns in plan.items():
+        out += [(name, n, "continuity") for n in ns]
+        out += [(name, ns[len(ns) // 2], d) for d in densities if d != "continuity"]
+    return out
+
+
+def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print):
+    out = Path(out)
+    runs = out / "runs"
+    runs.mkdir(parents=True, exist_ok=True)
+    todo = cases(plan, densities)
+    solutions = {}
+    for k, (name, n, density) in enumerate(todo, start=1):
+        path = runs / f"{name}-n{n}-{density}.nc"
+        label = f"[{k}/{len(todo)}] {name} n = {n}, {density} density"
+        if path.exists():
+            with xr.open_dataset(path, engine="h5netcdf") as ds:
+                solutions[name, n, density] = ds.load()
+            stream(f"{label}: kept from {path}")
+            continue
+        problem, method = scenes.method_for(name, {"n": n})
+        if density != "continuity":  # diffusion acts on continuity density alone
+            method = dict(method, terms=[t for t in method["terms"] if t != "density-diffusion"])
+        method = scenes.with_density(method, density)
+        start = time.perf_counter()
+        from sph.engine import SimulationError
+        try:
+            sol, _ = run_liquid(problem, method, backend=backend)
+        except SimulationError as err:
+            stream(f"{label}: failed ({err})")
+            continue
+        write_netcdf(sol, path)
+        solutions[name, n, density] = sol
+        stream(f"{label}: {sol.attrs['steps']} steps, {time.perf_counter() - start:.0f} s")
+    table = summarize(solutions)
+    write_netcdf(table, out / "liquids.nc")
+    with replacing(out / "summary.md") as tmp:
+        Path(tmp).write_text(markdown(table))
+    figures(solutions, out)
+    return table
+
+
+METRICS = ("n_particles", "steps", "wall_s", "mass_drift", "escaped", "p_max", "p_median", "p_noise",
+           "drift_max", "drift_max_deep", "front_ko", "front_ko_mean", "front_mps", "front_mm_mean",
+           "peak_T", "peak_p", "peak_T_error", "peak_p_error")
+
+
+def summarize(solutions):
+    """One row a run: cost and the errors its problem has (NaN where it has none)."""
+    rows = []
+    for (name, n, density), sol in solutions.items():
+        row = dict.fromkeys(METRICS, np.nan)
+        row.update(n_particles=sol.attrs["n_fluid"], steps=sol.attrs["steps"], wall_s=sol.attrs["wall_s"],
+                   mass_drift=sol.attrs["mass_drift"], escaped=sol.attrs["escaped"])
+        if name.startswith("hydrostatic"):
+            e = report.hydrostatic(sol)
+            row.update(p_max=e["p_max"], p_median=e["p_median"], p_noise=e["p_noise"], drift_max=e["drift_max"],
+                       drift_max_deep=e["drift_max_deep"])
+        elif "p_P1" in sol:
+            e = report.peak_errors(sol, "P1")
+            row.update(peak_T=e["run"][0], peak_p=e["run"][1], peak_T_error=e["time_error"],
+                       peak_p_error=e["value_error"])
+        else:
+            errors = report.front_errors(sol)
+            ko = errors["Koshizuka & Oka 1996"]
+            mm = [errors[k][1] for k in errors if k.startswith("Martin")]
+            row.update(front_ko=ko[0], front_ko_mean=ko[1], front_mm_mean=float(np.mean(mm)),
+                       front_mps=report.front_mps_error(sol))
+        rows.append(((name, n, density), row))
+    index = [f"{name} n={n} {density}" for (name, n, density), _ in rows]
+    data = {m: ("case", np.array([r[m] for _, r in rows], float)) for m in METRICS}
+    return xr.Dataset(data, coords={"case": index,
+                                    "scene": ("case", [k[0] for k, _ in rows]),
+                                    "n": ("case", [k[1] for k, _ in rows]),
+                                    "density": ("case", [k[2] for k, _ in rows])},
+                      attrs={"solver": "sph", "study": "liquids"})
+
+
+def markdown(table):
+    lines = ["| case | particles | steps | time loop (s) | result |", "|---|---|---|---|---|"]
+    for k, case in enumerate(table["case"].values):
+        r = {m: float(table[m].values[k]) for m in METRICS}
+        if case.startswith("hydrostatic"):
+            result = (f"p error (deeper than 2 dx): largest {r['p_max']:.2%}, median {r['p_median']:.2%}, "
+                      f"noise {r['p_noise']:.2%} of rho0 g H; drift {r['drift_max']:.3f} dx "
+                      f"({r['drift_max_deep']:.3f} deep)")
+        elif np.isfinite(r["peak_T"]):
+            result = (f"P1 first peak T = {r['peak_T']:.3f}, p/(rho g H) = {r['peak_p']:.3f}: "
+                      f"time {r['peak_T_error']:.1%}, peak {r['peak_p_error']:.1%} from Buchner")
+        else:
+            result = (f"front vs K&O experiment: largest {r['front_ko']:.1%}, mean {r['front_ko_mean']:.1%}; "
+                      f"vs Martin & Moyce mean {r['front_mm_mean']:.1%}; vs K&O's MPS largest {r['front_mps']:.1%}")
+        lines.append(f"| {case} | {r['n_particles']:.0f} | {r['steps']:.0f} | {r['wall_s']:.1f} | {result}; "
+                     f"escaped {r['escaped']:.0f}, mass drift {r['mass_drift']:.0e} |")
+    return "\n".join(lines) + "\n"
+
+
+def figures(solutions, out):
+    from studies import problems
+    for name in sorted({k[0] for k in solutions}):
+        chosen = {f"n = {n}, {density}": sol for (s, n, density), sol in sorted(solutions.items(), key=lambda kv: kv[0][1])
+                  if s == name}
+        report.figure(chosen, problems.load(name), out / f"{name}.png")
+
+
+def parse_plan(ns):
+    """--n for every scene: a list of counts, or None for the plan's own."""
+    if ns is None:
+        return PLAN
+    if any(n < 2 for n in ns):
+        raise InputError(f"--n = {ns}: every count must be >= 2")
+    return {name: tuple(ns) for name in PLAN}
