@@ -75,20 +75,31 @@ def _run(args, report):
     return code
 
 
+# a liquid run's animation: every 8th of its probe samples (studies.run.liquid.FRAMES), 50
+ANIMATION_EVERY = 8
+
+
 def _run_liquid(problem, method, args):
     """A liquid scene: its probes against their references, the figure of them (--plot)."""
-    for flag in ("animate", "map"):
-        if getattr(args, flag):
-            raise InputError(f"--{flag}: not for a liquid scene ({problem.name}); --render draws its particles")
+    if args.map:
+        raise InputError(f"--map: not for a liquid scene ({problem.name}); --render draws its particles")
+    if args.animate and Path(args.animate).suffix.lower() != ".gif":
+        raise InputError(f"--animate = {args.animate!r}: the animation is a GIF (name it NAME.gif)")
     if args.snapshots:
         raise InputError(f"--snapshots: not for a liquid scene ({problem.name}); its probes are series in --out")
     from sph.engine import SimulationError
     from studies.report import liquid as report
     from studies.run.liquid import run_liquid
+    film = None
+    if args.animate:
+        from studies.report.animate import LiquidFilm
+        film = LiquidFilm(problem, every=ANIMATION_EVERY)
     try:
-        sol, result = run_liquid(problem, method, backend=args.backend)
+        sol, result = run_liquid(problem, method, backend=args.backend, on_frame=film and film.take)
     except SimulationError as err:
         raise FloatingPointError(str(err)) from None
+    if film:
+        print(f"wrote {film.save_gif(args.animate)}")
     print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
     print(f"{problem.name}: {sol.attrs['n_fluid']} particles (n = {method['n']}, {scenes.density_of(method)} density), "
           f"steps={sol.attrs['steps']}, time loop {sol.attrs['wall_s']:.2f} s")

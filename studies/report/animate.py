@@ -103,3 +103,45 @@ def rendered_side_by_side(problem, method, backend, path, frames=FRAMES):
     with replacing(path) as tmp:
         joined[0].save(tmp, save_all=True, append_images=joined[1:], duration=150, loop=0, optimize=True)
     return path
+
+
+class LiquidFilm:
+    """Frames of a liquid run as they come (`take(state)`, every `every`-th), rendered by
+    pressure on one scale, 0 to rho0 g H (the hydrostatic range; an impact's peaks
+    saturate it); `save_gif(path)`, and `save_strip(path, times)`: the frames nearest
+    `times` side by side in one PNG."""
+
+    def __init__(self, problem, every=1):
+        self.problem, self.every, self.seen, self.shots = problem, every, 0, []
+
+    def take(self, frame):
+        from PIL import Image
+        from studies.report import render
+        self.seen += 1
+        if (self.seen - 1) % self.every:
+            return
+        problem = self.problem
+        keep = frame["kind"] == 0
+        spacing = (frame["m"][keep] / frame["rho"][keep]) ** (1.0 / problem.dim)
+        img = render.draw(frame["pos"][:, keep], frame["p"][keep], spacing, frame["t"], problem, "pressure",
+                          limits=(0.0, problem.rho0 * problem.g * problem.H))
+        self.shots.append((float(frame["t"]), Image.fromarray(img).reduce(2)))
+
+    def save_gif(self, path):
+        frames = [img.quantize(colors=128) for _, img in self.shots]
+        with replacing(path) as tmp:
+            frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=120, loop=0,
+                           optimize=True)
+        return path
+
+    def save_strip(self, path, times):
+        from PIL import Image
+        chosen = [min(self.shots, key=lambda shot: abs(shot[0] - t))[1] for t in times]
+        strip = Image.new("RGB", (sum(img.width for img in chosen), chosen[0].height), "white")
+        x = 0
+        for img in chosen:
+            strip.paste(img, (x, 0))
+            x += img.width
+        with replacing(path) as tmp:
+            strip.save(tmp, format="PNG")
+        return path

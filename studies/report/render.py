@@ -56,7 +56,10 @@ def render(sol, problem, path, field="rho"):
                          "(sph-verify plot draws 1D profiles)")
     values = field_values(sol, field)
     spacing = volumes(sol) ** (1.0 / pos.shape[0])
-    return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path)
+    # a liquid's impacts put a few particles far off the rest's pressure: the scale spans
+    # the middle 98%
+    limits = tuple(np.quantile(values, (0.01, 0.99))) if problem.kind == "liquid" else None
+    return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path, limits)
 
 
 def draw(pos, values, spacing, t, problem, label, path=None, limits=None):
@@ -68,8 +71,10 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None):
     points = np.zeros((pos.shape[1], 3))
     points[:, :dim] = pos.T
     lo, hi = points.min(axis=0), points.max(axis=0)
+    if problem.kind == "liquid":  # the tank, whole: the liquid lies on its floor
+        lo[:dim], hi[:dim] = np.array((problem.domain,) + problem.box).T
     keep = np.ones(points.shape[0], bool)
-    cut = 0.5 * (lo[2] + hi[2])
+    cut = 0.5 * (lo[2] + hi[2]) if problem.kind != "liquid" else hi[2]
     if dim == 3:
         keep = points[:, 2] <= cut
     extent = float(np.max(hi[:dim] - lo[:dim])) or 1.0

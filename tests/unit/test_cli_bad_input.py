@@ -45,6 +45,15 @@ CASES = [
     (["bench", "--backend", "tpu"], "backend = 'tpu'"),
     (["bench-mesh", "sod", "--repeats", "0"], "repeats = 0"),
     (["bench-mesh", "sod", "--run", "gpu9"], "run = 'gpu9'"),
+    (["run", "dam-break-2d-buchner", "--n", "41"], "n = 41: the column's height (0.6) must be a whole number"),
+    (["run", "wide.toml"], "column.width = 1.0: the column must fit the tank"),
+    (["run", "probe.toml"], "probes.P1 = [9.0, 0.16]: must lie in the tank"),
+    (["run", "dam-break-2d", "--map", "a.png"], "--map: not for a liquid scene"),
+    (["run", "dam-break-2d", "--animate", "a.mp4"], "--animate = 'a.mp4': the animation is a GIF"),
+    (["run", "hydrostatic-2d", "--n", "2"], "a walled axis needs >= 2 kernel supports"),
+    (["run", "hydrostatic-2d", "--set", "terms=continuity-density,momentum,tait-eos,energy"],
+     "energy acts on the energy"),
+    (["liquids", "--out", "x", "--n", "1"], "--n = [1]: every count must be >= 2"),
 ]
 
 
@@ -65,6 +74,11 @@ def folder(tmp_path, monkeypatch):
     (tmp_path / "gresho-open.toml").write_text(gresho.replace('"periodic"', '"transmissive"'))
     (tmp_path / "variant.toml").write_text('problem = "sod"\n[sweep]\nsolver = ["sph"]\nresolution = [100]\n'
                                            'variant = ["fast"]\n')
+    problems = Path(__file__).resolve().parents[2] / "studies" / "problems"
+    dam = (problems / "dam-break-2d.toml").read_text()
+    (tmp_path / "wide.toml").write_text(dam.replace("width = 0.146", "width = 1.0"))
+    buchner = (problems / "dam-break-2d-buchner.toml").read_text()
+    (tmp_path / "probe.toml").write_text(buchner.replace("P1 = [3.2196, 0.16]", "P1 = [9.0, 0.16]"))
     monkeypatch.chdir(tmp_path)
     return tmp_path
 

@@ -1,0 +1,64 @@
+"""A liquid at rest and a small dam break against their references, at the coarse
+resolutions CI affords (one compiled set of bodies for all: the scenes share their
+terms). Bounds: the issue's 1% of rho0 g H for the tank's pressure (TrixiParticles'
+validation accepts 4.4% for WCSPH) and 0.1 spacing for the drift below the surface;
+Koshizuka & Oka's MPS front (numerical, inviscid as this) within 5%; the experiments,
+which every inviscid run outpaces (the gate's opening and the floor's friction are not in
+the model), within 15% on average. The full resolutions: `sph-verify liquids`, in
+reports/liquids (docs/results.md)."""
+import numpy as np
+import pytest
+
+from studies import problems, scenes
+from studies.report import liquid as report
+from studies.run.liquid import run_liquid
+
+
+@pytest.fixture(scope="module")
+def tank():
+    problem, method = scenes.method_for("hydrostatic-2d", {"n": 20})
+    return run_liquid(problem, method, backend="cpu")[0]
+
+
+@pytest.fixture(scope="module")
+def dam():
+    problem, method = scenes.method_for("dam-break-2d", {"n": 20})
+    return run_liquid(problem, method, backend="cpu", frames=100)[0]
+
+
+def test_a_tank_at_rest_keeps_its_hydrostatic_pressure(tank):
+    e = report.hydrostatic(tank)
+    # measured at n = 20 after t sqrt(g / H) = 20: 0.69% largest, 0.23% median; 0.021 spacing
+    assert e["p_max"] < 0.01 and e["p_median"] < 0.005
+    assert e["drift_max_deep"] < 0.1
+    # the two rows under the surface settle by 0.15 spacing, once, and stay there
+    assert e["drift_max"] < 0.2
+    assert tank.attrs["mass_drift"] == 0.0 and tank.attrs["escaped"] == 0
+    # the probes read the same pressure: the bottom one on the floor, the other mid-depth
+    rho_g_h = tank.attrs["rho0"] * tank.attrs["g"] * tank.attrs["H"]
+    np.testing.assert_allclose(tank["p_middle"].values[-20:] / rho_g_h, 0.5, atol=0.01)
+    assert abs(tank["p_bottom"].values[-1] / rho_g_h - 1.0) < 0.05  # its support half out of the liquid
+
+
+def test_the_dam_break_front_follows_the_references(dam):
+    assert report.front_mps_error(dam) < 0.05  # measured 2.5%
+    errors = report.front_errors(dam)
+    assert errors["Koshizuka & Oka 1996"][1] < 0.15  # measured 11.6% on average, ahead of it
+    T, Z = report.front(dam)
+    assert Z[0] == pytest.approx(1.0, abs=1e-12)
+    before_wall = Z < 3.9  # it meets the right wall (Z = 4) at T = 3
+    assert before_wall.sum() > 80 and np.all(np.diff(Z[before_wall]) >= -1e-12)  # and only advances before
+    assert dam.attrs["mass_drift"] == 0.0 and dam.attrs["escaped"] == 0
+
+
+def test_a_run_carries_the_probe_series_and_the_liquid_constants(dam):
+    problem = problems.load("dam-break-2d")
+    assert dam.sizes["time"] == 100 and dam["time"].values[0] == 0.0
+    assert dam["time"].values[-1] == pytest.approx(problem.t_end)
+    assert dam["h_middle"].attrs["position"] == [0.292]
+    for key, value in (("g", 9.81), ("rho0", 1000.0), ("H", 0.292), ("L", 0.146)):
+        assert dam.attrs[key] == value
+    # the gauge halfway along the tank: dry until the surge passes it at Z = 2, then wet
+    T, Z = report.front(dam)
+    wet = dam["h_middle"].values > 0
+    assert not wet[Z < 1.9].any() and wet[Z > 2.2].all()
