@@ -3,7 +3,7 @@ of it, released at t = 0. Exact: Ritter (1892) on a dry bed (h_r = 0): one raref
 from x0 - c_l t to the front at x0 + 2 c_l t, c = sqrt(g h); Stoker (1957) on a wet bed:
 the rarefaction, a uniform middle state (h_m, u_m) and a bore (a shock) into the still
 water. And a Godunov scheme with the HLL flux (Einfeldt's wave speeds), whose dry cells
-stay at h = 0, transmissive ends. The equations hold once the flow is long against its
+stay at h = 0, with transmissive ends, or walls at both (a column released in a tank). The equations hold once the flow is long against its
 depth: not in a column's first instants, where the water falls more than it spreads."""
 import math
 
@@ -59,12 +59,32 @@ def godunov(h_l, h_r, cells, t_end, domain=(-1.0, 1.0), x0=0.0, cfl=0.9, g=G):
     a, b = domain
     dx = (b - a) / cells
     x = a + (np.arange(cells) + 0.5) * dx
-    h = np.where(x < x0, float(h_l), float(h_r))
-    q = np.zeros(cells)
+    h, q = _advance(np.where(x < x0, float(h_l), float(h_r)), np.zeros(cells), dx, t_end, False, cfl, g)
+    return x, h, np.where(h > DRY, q / np.maximum(h, DRY), 0.0)
+
+
+def column(height, width, length, cells, times, cfl=0.9, g=G):
+    """A column of water `height` deep over [0, width] released in a tank [0, length]
+    with walls at both ends: (cell centres, depths (len(times), cells)) of the Godunov /
+    HLL scheme at each of the increasing `times`."""
+    dx = length / cells
+    x = (np.arange(cells) + 0.5) * dx
+    h, q = np.where(x < width, float(height), 0.0), np.zeros(cells)
+    depths, t = [], 0.0
+    for target in times:
+        h, q = _advance(h, q, dx, target - t, True, cfl, g)
+        t = target
+        depths.append(h.copy())
+    return x, np.array(depths)
+
+
+def _advance(h, q, dx, span, walls, cfl, g):
+    """(h, q) advanced by `span`; ghost cells copy each end cell (transmissive ends), or
+    with `walls` mirror it (its discharge reversed: reflecting ends)."""
     t = 0.0
-    while t < t_end:
-        # transmissive ends: a ghost cell copying each end cell
-        hg, qg = np.concatenate([h[:1], h, h[-1:]]), np.concatenate([q[:1], q, q[-1:]])
+    sign = -1.0 if walls else 1.0
+    while t < span:
+        hg, qg = np.concatenate([h[:1], h, h[-1:]]), np.concatenate([sign * q[:1], q, sign * q[-1:]])
         f, u = _flux(hg, qg, g)
         c = np.sqrt(g * hg)
         hl, hr, ul, ur, cl, cr = hg[:-1], hg[1:], u[:-1], u[1:], c[:-1], c[1:]
@@ -76,13 +96,13 @@ def godunov(h_l, h_r, cells, t_end, domain=(-1.0, 1.0), x0=0.0, cfl=0.9, g=G):
         s_l = np.minimum(np.where(hl > DRY, ul - cl, ur - 2.0 * cr), u_roe - c_roe)
         s_r = np.maximum(np.where(hr > DRY, ur + cr, ul + 2.0 * cl), u_roe + c_roe)
         s_l, s_r = np.minimum(s_l, 0.0), np.maximum(s_r, 0.0)
-        span = np.where(s_r - s_l > 0.0, s_r - s_l, 1.0)
-        face = (s_r * f[:, :-1] - s_l * f[:, 1:] + s_l * s_r * np.array([hr - hl, qg[1:] - qg[:-1]])) / span
+        span_lr = np.where(s_r - s_l > 0.0, s_r - s_l, 1.0)
+        face = (s_r * f[:, :-1] - s_l * f[:, 1:] + s_l * s_r * np.array([hr - hl, qg[1:] - qg[:-1]])) / span_lr
         fastest = float(np.max(np.abs(u) + c))
-        dt = min(cfl * dx / fastest, t_end - t)
+        dt = min(cfl * dx / fastest, span - t)
         h = h - dt / dx * (face[0, 1:] - face[0, :-1])
         q = q - dt / dx * (face[1, 1:] - face[1, :-1])
         h = np.maximum(h, 0.0)
         q = np.where(h > DRY, q, 0.0)
         t += dt
-    return x, h, np.where(h > DRY, q / np.maximum(h, DRY), 0.0)
+    return h, q

@@ -18,7 +18,7 @@ from sph.neighbours import LEVELS_MAX
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
-         "pressure-energy", "tait-eos", "gravity")
+         "pressure-energy", "tait-eos", "gravity", "no-tension")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -180,7 +180,8 @@ def check_terms(terms):
     needs = {"density-diffusion": ("continuity-density", "acts on continuity-density only"),
              "adaptive-h": ("summation-density", "is solved with summation-density"),
              "pressure-energy": ("summation-density", "is built on summation-density"),
-             "viscosity-switch": ("monaghan-viscosity", "needs monaghan-viscosity")}
+             "viscosity-switch": ("monaghan-viscosity", "needs monaghan-viscosity"),
+             "no-tension": ("tait-eos", "floors a liquid's pressure (tait-eos)")}
     for term, (other, why) in needs.items():
         if term in terms and other not in terms:
             bad(f"{term} {why}")
@@ -292,7 +293,8 @@ def eos_host(scene, rho, e):
     """(p, c) of the scene's equation of state, on the host."""
     if "tait-eos" in scene.terms:
         ratio = rho / scene.rho0
-        return (scene.rho0 * scene.c0**2 / scene.gamma * (ratio**scene.gamma - 1.0),
+        p = scene.rho0 * scene.c0**2 / scene.gamma * (ratio**scene.gamma - 1.0)
+        return (np.maximum(p, 0.0) if "no-tension" in scene.terms else p,
                 scene.c0 * ratio ** (0.5 * (scene.gamma - 1.0)))
     p = (scene.gamma - 1.0) * rho * e
     return p, np.sqrt(scene.gamma * p / rho)

@@ -19,8 +19,14 @@ GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA
 
 
 def make_eos(terms):
-    """eos(rho, e, par) -> (p, c): Tait's liquid (tait-eos) or the gamma-law gas."""
-    if "tait-eos" in terms:
+    """eos(rho, e, par) -> (p, c): Tait's liquid (tait-eos; with no-tension its pressure
+    floored at zero) or the gamma-law gas."""
+    if "tait-eos" in terms and "no-tension" in terms:
+        @numba.njit(inline="always")
+        def eos(rho, e, par):
+            p, c = T.tait(rho, par[RHO0], par[C0], par[GAMMA])
+            return max(p, 0.0), c
+    elif "tait-eos" in terms:
         @numba.njit(inline="always")
         def eos(rho, e, par):
             return T.tait(rho, par[RHO0], par[C0], par[GAMMA])

@@ -77,6 +77,8 @@ def _run(args, report):
 
 # a liquid run's animation: every 8th of its probe samples (studies.run.liquid.FRAMES), 50
 ANIMATION_EVERY = 8
+# and the frames nearest this many evenly spaced times, t = 0 and t_end among them, side by side
+STRIP = 4
 
 
 def _run_liquid(problem, method, args):
@@ -100,6 +102,9 @@ def _run_liquid(problem, method, args):
         raise FloatingPointError(str(err)) from None
     if film:
         print(f"wrote {film.save_gif(args.animate)}")
+        strip = Path(args.animate).with_name(Path(args.animate).stem + "_strip.png")
+        times = [problem.t_end * k / (STRIP - 1) for k in range(STRIP)]
+        print(f"wrote {film.save_strip(strip, times)}")
     print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
     print(f"{problem.name}: {sol.attrs['n_fluid']} particles (n = {method['n']}, {scenes.density_of(method)} density), "
           f"steps={sol.attrs['steps']}, time loop {sol.attrs['wall_s']:.2f} s")

@@ -56,6 +56,21 @@ def front_mps_error(sol):
     return float(np.max(np.abs(np.interp(t_mps[keep], T, Z) - z_mps[keep]) / z_mps[keep]))
 
 
+def shallow_water(problem, count=200, cells=1600):
+    """The shallow-water equations' answer for the column (reference.shallow_water,
+    Godunov / HLL between the tank's walls): (T, Z / L of the front, {gauge: h / H}) at
+    `count` times. It is a long-wave model: in the first instants the column falls more
+    than it spreads, and its front, Ritter's 2 sqrt(g H), runs far ahead of the water's."""
+    from reference import shallow_water as sw
+    times = np.linspace(problem.t_end / count, problem.t_end, count)
+    x, depths = sw.column(problem.H, problem.L, problem.domain[1], cells, times, g=problem.g)
+    wet = depths > 1e-4 * problem.H
+    front = np.array([x[np.flatnonzero(w)[-1]] + 0.5 * (x[1] - x[0]) for w in wet]) / problem.L
+    gauges = {name: np.array([np.interp(where[0], x, d) for d in depths]) / problem.H
+              for name, where in problem.gauges.items()}
+    return times * np.sqrt(2.0 * problem.g / problem.L), front, gauges
+
+
 def pressure(sol, probe):
     """(T, p / (rho0 g H)) at a probe: T = t sqrt(g / H)."""
     H, g, rho0 = sol.attrs["H"], sol.attrs["g"], sol.attrs["rho0"]
@@ -111,7 +126,9 @@ def figure(solutions, problem, path):
     from studies.io.atomic import replacing
 
     probes = list(problem.probes) if not problem.at_rest and problem.probes else []
-    fig, axes = plt.subplots(1, max(1, len(probes)), figsize=(6.4 * max(1, len(probes)), 4.4), squeeze=False)
+    gauges = list(problem.gauges) if not problem.at_rest and not probes else []
+    panels = max(1, len(probes)) + len(gauges)
+    fig, axes = plt.subplots(1, panels, figsize=(6.4 * panels, 4.4), squeeze=False)
     axes = axes[0]
     if problem.at_rest:
         ax = axes[0]
@@ -135,16 +152,26 @@ def figure(solutions, problem, path):
                     ax.plot(T, p, "--", label=label, **style)
             for label, sol in solutions.items():
                 ax.plot(*pressure(sol, probe), lw=1.4, label=label)
-            ax.set(xlabel="T = t sqrt(g / H)", ylabel="p / (rho g H)", title=f"{problem.name}: {probe}",
-                   xlim=(0.0, problem.t_end * np.sqrt(problem.g / problem.H)))
+            # the measured range and a little more: a coarse run's impact spikes reach far past it
+            ax.set(xlabel="T = t sqrt(g / H)", ylabel="p / (rho g H)", title=f"{problem.name}: {probe} (clipped)",
+                   xlim=(0.0, problem.t_end * np.sqrt(problem.g / problem.H)), ylim=(-0.5, 1.5))
     else:
         ax = axes[0]
         for label, (T, Z) in experiments.surge_front().items():
             ax.plot(T, Z, "o" if "MPS" not in label else "x", ms=4, mfc="none", label=label)
         for label, sol in solutions.items():
             ax.plot(*front(sol), lw=1.4, label=label)
+        T_sw, front_sw, gauges_sw = shallow_water(problem)
+        ax.plot(T_sw, front_sw, "k--", lw=1, label="shallow water (Godunov)")
         ax.set(xlabel="T = t sqrt(2 g / L)", ylabel="Z / L (surge front)", title=f"{problem.name}: surge front",
                xlim=(0.0, problem.t_end * np.sqrt(2.0 * problem.g / problem.L) * 1.05), ylim=(0.9, 4.2))
+        for ax, gauge in zip(axes[1:], gauges):
+            for label, sol in solutions.items():
+                T, _ = front(sol)
+                ax.plot(T, sol[f"h_{gauge}"].values / problem.H, lw=1.4, label=label)
+            ax.plot(T_sw, gauges_sw[gauge], "k--", lw=1, label="shallow water (Godunov)")
+            ax.set(xlabel="T = t sqrt(2 g / L)", ylabel="water height / H",
+                   title=f"{problem.name}: gauge {gauge} at x = {problem.gauges[gauge][0]:g}")
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)

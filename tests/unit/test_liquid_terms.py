@@ -27,6 +27,11 @@ def test_tait_pressure_and_sound_speed_by_hand():
     hp, hc = engine.eos_host(scene, np.array([990.0]), np.zeros(1))
     assert hp[0] == pytest.approx(RHO0 * C0**2 / GAMMA * (0.99**7 - 1.0), rel=1e-13) and hp[0] < 0
     assert hc[0] == pytest.approx(C0 * 0.99**3, rel=1e-14)
+    # no-tension floors the pressure at zero and leaves the sound speed
+    scene.terms = LIQUID + ("no-tension",)
+    fp, fc = engine.eos_host(scene, np.array([990.0, 1010.0]), np.zeros(2))
+    assert fp[0] == 0.0 and fc[0] == hc[0]
+    assert fp[1] == pytest.approx(RHO0 * C0**2 / GAMMA * (1.01**7 - 1.0), rel=1e-13)
 
 
 def _scene(rho):
@@ -93,6 +98,7 @@ def test_a_hydrostatic_column_has_no_diffusion_rate():
     (("continuity-density", "momentum", "energy", "tait-eos"), "energy acts on the energy"),
     (("summation-density", "momentum", "tait-eos", "adaptive-h"), "adaptive-h is built for a gas only"),
     (("continuity-density", "momentum", "monaghan-viscosity"), "gas dynamics needs 'energy'"),
+    (("continuity-density", "momentum", "energy", "no-tension"), "no-tension floors a liquid's pressure"),
 ])
 def test_liquid_term_combinations_are_named(terms, match):
     with pytest.raises(engine.SceneError, match=match):

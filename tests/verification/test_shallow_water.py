@@ -48,3 +48,19 @@ def test_godunov_converges_to_the_exact_dam_break(h_l, h_r):
     orders = -np.diff(np.log(errors)) / math.log(2.0)
     assert np.all(orders > 0.6), (errors, orders)
     assert errors[-1] < 5e-3
+
+
+def test_a_column_in_a_tank_keeps_its_water_and_is_ritter_until_its_back_wall_is_felt():
+    height, width, length = 0.292, 0.146, 0.584
+    c = math.sqrt(sw.G * height)
+    t_felt = width / c  # the rarefaction's head reaches the back wall
+    times = [0.5 * t_felt, 3.0 * t_felt]
+    x, depths = sw.column(height, width, length, 2000, times)
+    dx = x[1] - x[0]
+    for h in depths:  # the walls let nothing out
+        assert np.sum(h) * dx == pytest.approx(height * width, rel=1e-12)
+    ritter, _ = sw.exact(x, times[0], height, 0.0, x0=width)
+    assert np.sum(np.abs(depths[0] - ritter)) * dx / (height * length) < 2e-3
+    # later the reflected rarefaction lowers the column: no longer the dam-break fan
+    late, _ = sw.exact(x, times[1], height, 0.0, x0=width)
+    assert np.sum(np.abs(depths[1] - late)) * dx / (height * length) > 1e-2
