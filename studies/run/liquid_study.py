@@ -8,6 +8,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from sph.engine import SimulationError
 from studies import scenes
 from studies.io.atomic import replacing
 from studies.io.errors import InputError
@@ -51,7 +52,6 @@ def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print):
             method = dict(method, terms=[t for t in method["terms"] if t != "density-diffusion"])
         method = scenes.with_density(method, density)
         start = time.perf_counter()
-        from sph.engine import SimulationError
         try:
             sol, _ = run_liquid(problem, method, backend=backend)
         except SimulationError as err:
