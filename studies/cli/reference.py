@@ -11,8 +11,9 @@ def add_parsers(sub, output_args):
         func=_scenes)
     ref = sub.add_parser("reference", help="run a reference solver on a problem")
     ref.add_argument("problem", help="catalog name or TOML file")
-    ref.add_argument("--solver", choices=("exact", "godunov", "muscl", "pde"), default="muscl",
-                     help="exact Riemann / similarity solution, or a mesh solver (default: %(default)s)")
+    ref.add_argument("--solver", choices=("exact", "godunov", "muscl", "pde", "radial"), default="muscl",
+                     help="exact Riemann / similarity solution, or a mesh solver; radial: a 2D or 3D blast or "
+                          "implosion on shells in r (default: %(default)s)")
     ref.add_argument("--cells", type=int, default=400, help="mesh cells (default: %(default)s)")
     ref.add_argument("--flux", choices=("hllc", "exact"), default="hllc",
                      help="Godunov / MUSCL-Hancock interface flux (default: %(default)s)")

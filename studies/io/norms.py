@@ -79,14 +79,17 @@ def noh_plateau(solution, problem):
 
 
 def blast_front(solution, problem):
-    """(shock radius, peak density) of a radial blast from its particles: the density
-    averaged in shells one lattice spacing wide, its peak, and the radius outside the peak
+    """(shock radius, peak density) of a radial blast from its particles or its radial
+    mesh: the density averaged in shells one lattice spacing (or one cell) wide, its peak, and the radius outside the peak
     where the shell average falls to halfway between the peak and the ambient density
     (linear between shells). A smoothed shock is spread over a few h either side of the
     true front; its half-height point sits on it."""
     r, fields = problem.profile(solution)
     rho0 = problem.blast["rho0"]
-    width = float(np.mean(solution["m"].values / rho0)) ** (1.0 / problem.dim)
+    if "m" in solution:  # particles: shells one lattice spacing wide
+        width = float(np.mean(solution["m"].values / rho0)) ** (1.0 / problem.dim)
+    else:  # a radial mesh: its own shells
+        width = float(solution.attrs["dx"])
     edges = np.arange(0.0, float(r.max()) + width, width)
     index = np.digitize(r, edges) - 1
     count = np.bincount(index, minlength=edges.size)

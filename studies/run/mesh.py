@@ -1,14 +1,15 @@
-"""Run a reference solver (exact, Godunov, MUSCL-Hancock, py-pde) on a problem and
-return a Solution on the cell centres."""
+"""Run a reference solver (exact, Godunov, MUSCL-Hancock, py-pde, the radial
+MUSCL-Hancock) on a problem and return a Solution on the cell centres (a radial problem's:
+shells, x the radius)."""
 import time
 
 import numpy as np
 
-from reference import finite_volume
+from reference import finite_volume, radial
 from studies.io.errors import InputError
 from studies.io.solution import make_solution
 
-SOLVERS = ("exact", "godunov", "muscl", "pde")
+SOLVERS = ("exact", "godunov", "muscl", "pde", "radial")
 
 
 def cell_centres(problem, cells):
@@ -17,14 +18,35 @@ def cell_centres(problem, cells):
     return lo + dx * (np.arange(cells) + 0.5), dx
 
 
+def radial_initial(problem, cells):
+    """The initial (rho, v, p) on a radial problem's shells; a blast's core cells hold
+    exactly its energy (as its particles do), the shells' volume being the core's only to
+    a cell."""
+    edges, r, volume = radial.shells(problem.domain[1], cells, problem.dim)
+    w = np.array(problem.initial(r), dtype=np.float64)
+    if problem.kind == "sedov":
+        b = problem.blast
+        core = r < b["width"]
+        if core.sum() < 2:
+            raise InputError(f"cells = {cells}: the blast core (width {b['width']}) holds {int(core.sum())} cells; "
+                             "raise cells")
+        angle = 2.0 * np.pi if problem.dim == 2 else 4.0 * np.pi
+        w[2, core] = b["p0"] + (problem.gamma - 1.0) * b["energy"] / (angle * float(np.sum(volume[core])))
+    return w
+
+
 def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, backend="cpu", loop="auto"):
     """A reference Solution; `backend` cuda runs Godunov / MUSCL-Hancock on the GPU, its
     time loop in one block or launched per phase (`loop`, as `finite_volume_cuda.solve`)."""
     if solver not in SOLVERS:
         raise InputError(f"solver = {solver!r}: must be one of {', '.join(SOLVERS)}")
-    if problem.radial:  # a planar problem in 2D or 3D is the 1D one along x: the 1D solvers serve
+    if solver == "radial" and not (problem.radial and problem.kind in ("sedov", "implosion")):
+        raise InputError(f"solver = 'radial': for the 2D and 3D blasts and implosions (cylindrical or spherical), "
+                         f"not {problem.name} (kind {problem.kind}, dim = {problem.dim})")
+    if problem.radial and solver not in ("radial", "exact"):
+        # a planar problem in 2D or 3D is the 1D one along x: the 1D solvers serve
         raise InputError(f"solver = {solver!r}: the mesh solvers are planar 1D, and {problem.name} is radial "
-                         f"in {problem.dim}D")
+                         f"in {problem.dim}D (solver = 'radial' solves it in r)")
     if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or cells < 2:
         raise InputError(f"cells = {cells!r}: must be an integer >= 2")
     if flux not in finite_volume.FLUXES:
@@ -35,7 +57,17 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, ba
         raise InputError(f"cfl = {cfl!r}: must be in (0, 1]")
     x, dx = cell_centres(problem, int(cells))
     method = {"cells": int(cells)}
-    if solver == "exact":
+    if problem.radial:  # shells from the centre out to the box's edge
+        _, x, _ = radial.shells(problem.domain[1], int(cells), problem.dim)
+        dx = problem.domain[1] / int(cells)
+    if solver == "radial":
+        if backend != "cpu":
+            raise InputError(f"backend = {backend!r}: the radial solver runs on the cpu")
+        method.update(flux=flux, limiter=limiter, cfl=cfl)
+        result = radial.solve(radial_initial(problem, int(cells)), problem.domain[1], problem.t_end, problem.gamma,
+                              problem.dim, flux=flux, limiter=limiter, cfl=cfl)
+        method["backend"] = backend
+    elif solver == "exact":
         start = time.perf_counter()
         exact = problem.exact(x, problem.t_end)
         result = {"w": np.array([exact["rho"], exact["v"], exact["p"]]), "steps": 0,
