@@ -25,8 +25,10 @@ def add_parsers(sub):
                     help="folder for the dataset, the case store, the figure (default: %(default)s)")
     mx.set_defaults(func=_matrix)
     pl = sub.add_parser("plot", help="draw a study dataset's convergence, speed-error and profile figures, "
-                                     "or a run's profile against the exact solution")
-    pl.add_argument("dataset", help="a study dataset (netCDF) that `sph-verify study` wrote")
+                                     "or runs' profiles against the exact solution")
+    pl.add_argument("dataset", help="a study dataset (netCDF) that `sph-verify study` wrote, or a run's Solution")
+    pl.add_argument("more", nargs="*", metavar="RUN",
+                    help="more runs' Solutions of the same problem, drawn on the same figure (a mesh beside particles)")
     pl.add_argument("--out", help="folder for the PNGs (default: beside the dataset)")
     pl.set_defaults(func=_plot)
 
@@ -85,8 +87,10 @@ def _plot(args):
     except (OSError, ValueError) as err:
         raise InputError(f"dataset = {args.dataset!r}: not a netCDF dataset ({type(err).__name__})") from None
     if is_run and not is_study:
-        print(f"wrote {_plot_run(path, args.out)}")
+        print(f"wrote {_plot_run([path] + [Path(p) for p in args.more], args.out)}")
         return
+    if args.more:
+        raise InputError(f"more = {args.more!r}: more files go with a run's Solution, not a study dataset")
     if not is_study:
         raise InputError(f"dataset = {args.dataset!r}: neither a study dataset (no resolution axis) "
                          "nor a run's Solution (no solver and problem attributes)")
@@ -94,20 +98,26 @@ def _plot(args):
         print(f"wrote {p}")
 
 
-def _plot_run(path, out):
-    """A run's profile against the exact solution, as `run --plot` draws it, from its
-    netCDF (a card's run brought back, thinned or whole)."""
+def _plot_run(paths, out):
+    """Runs' profiles against the exact solution, as `run --plot` draws one, from their
+    netCDF files (a card's run brought back, thinned or whole; a mesh run beside it), all
+    of one problem, on one figure named after them."""
     import json
     from studies.cli.render import open_run
     from studies.report import plots
-    sol, problem = open_run(path)
-    method = json.loads(sol.attrs["method"]) if sol.attrs["solver"] == "sph" else {}
-    n = sol.attrs.get("n_particles", sol.sizes["x"])
-    label = f"{sol.attrs['solver']}, {n} {'particles' if sol.attrs['solver'] == 'sph' else 'cells'}"
-    if "n" in method and problem.dim > 1:
-        label += f" ({method['n']} along x)"
-    if "thinned_from" in sol.attrs:
-        label += f", {sol.sizes['x']} shown"
-    target = Path(out or path.parent) / f"{path.stem}.png"
-    return plots.profiles({label: plots.solution_profile(sol, problem)}, problem, sol.attrs["t"],
-                          problem.window, target)
+    runs, problem = {}, None
+    for path in paths:
+        sol, this = open_run(path)
+        if problem is not None and this.name != problem.name:
+            raise InputError(f"run = {str(path)!r}: a run of {this.name}, not of {problem.name} as {paths[0]}")
+        problem = this
+        method = json.loads(sol.attrs["method"]) if sol.attrs["solver"] == "sph" else {}
+        n = sol.attrs.get("n_particles", sol.sizes["x"])
+        label = f"{sol.attrs['solver']}, {n} {'particles' if sol.attrs['solver'] == 'sph' else 'cells'}"
+        if "n" in method and problem.dim > 1:
+            label += f" ({method['n']} along x)"
+        if "thinned_from" in sol.attrs:
+            label += f", {sol.sizes['x']} shown"
+        runs[label] = plots.solution_profile(sol, problem)
+    target = Path(out or paths[0].parent) / f"{'_'.join(p.stem for p in paths)}.png"
+    return plots.profiles(runs, problem, sol.attrs["t"], problem.window, target)
