@@ -56,7 +56,9 @@ def test_every_shipped_scene_builds(name):
     problem, method = scenes.method_for(name)
     scene = scenes.build(problem, method, name)
     assert scene.pos.shape[1] == scene.m.size >= method["n"] // 2
-    assert np.all(scene.h > 0) and np.all(scene.e > 0)
+    assert np.all(scene.h > 0)
+    # a gas's energies are positive; a liquid carries none (its Tait pressure needs none)
+    assert np.all(scene.e > 0) if "energy" in scene.terms else np.all(scene.e == 0)
 
 
 @pytest.mark.parametrize("name,resolutions", [("sod_seed", [800]), ("sod_convergence", [100, 200, 400])])
