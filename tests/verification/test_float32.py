@@ -25,7 +25,6 @@ def sod_1600():
                      for pr in ("float64", "float32")}
 
 
-@pytest.mark.slow
 def test_float32_costs_no_accuracy_at_1600_particles(sod_1600):
     """Every field's L1 within 1e-4 of float64's own value (measured: 6e-6 at most, and
     2e-5 at 6400 particles). With every field in float32, v and e moved by 6.5e-4 and

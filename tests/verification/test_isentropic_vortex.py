@@ -42,7 +42,6 @@ def test_the_state_comes_back_after_one_crossing():
     assert not np.allclose(half["rho"], start["rho"], rtol=1e-3)
 
 
-@pytest.mark.slow
 def test_the_variant_chosen_on_gresho_converges_on_the_smooth_vortex():
     """The Gresho study's best settings (viscosity switch, Wendland C4 at h = 2 dx), on a
     problem they were not chosen on: L1(rho) and L1(v) fall from 32^2 to 64^2 at an order

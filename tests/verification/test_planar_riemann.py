@@ -37,7 +37,6 @@ def _check(name, n, reference):
         assert np.abs(sol[axis].values[:, None] - rows[None, :]).min(axis=1).max() < 1e-12
 
 
-@pytest.mark.slow
 def test_sod_2d_has_the_1d_accuracy():
     _check("sod-2d", 200, L1_1D_200)
 

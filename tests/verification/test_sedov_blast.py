@@ -46,7 +46,6 @@ def test_the_2d_and_3d_problems_are_the_swift_setups():
         assert np.sum(scene.m * (scene.e - e0)) == pytest.approx(1.0, rel=1e-12)
 
 
-@pytest.mark.slow
 def test_sedov_2d_front_and_energy_at_64_squared():
     _, sol, front, peak = _run("sedov-2d", 64)
     assert abs(sol.attrs["energy_drift"]) < 5e-4

@@ -17,7 +17,6 @@ def _l1(n):
     return norms.errors(sol, problem)["L1"]["rho"]
 
 
-@pytest.mark.slow
 def test_sod_360_error():
     # the 720 target carried to half the particles at first order, the order a captured
     # shock allows (measured below: 0.99): 3.0e-3; measured 2.985e-3

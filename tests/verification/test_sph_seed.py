@@ -85,7 +85,6 @@ def test_runs_are_bit_identical(seed_runs, tmp_path):
     assert a.attrs["steps"] == b.attrs["steps"] and a.attrs["t"] == b.attrs["t"]
 
 
-@pytest.mark.slow
 def test_artificial_conductivity_removes_most_of_the_pressure_blip(seed_runs):
     problem, runs = seed_runs
     _, method = scenes.method_for("sod-seed")
