@@ -140,8 +140,10 @@ ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosit
 # the dam breaks at the finest spacings (H/160, H/320 for Koshizuka & Oka's front, H/80,
 # H/160 for Buchner's P1) and the 3D tank, each run's Solution with its probe series
 (time timeout 220 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=hydrostatic-2d --scene=dam-break-2d --scene=dam-break-2d-buchner --scene=hydrostatic-3d) > $OUT/check.log 2>&1; snap
-for run in dam-break-2d:80 dam-break-2d:160 dam-break-2d-buchner:160 dam-break-2d-buchner:320 hydrostatic-3d:20 hydrostatic-3d:40; do
-  timeout 120 python3 -m studies.cli run ${run%:*} --n ${run#*:} --backend cuda --out $OUT/${run%:*}-n${run#*:}.nc > $OUT/${run%:*}-n${run#*:}.log 2>&1; snap
+# scene:n:seconds, most wanted first (the 3D tank at n = 40: 64,000 particles, some 27,000 steps)
+for run in dam-break-2d:160:90 dam-break-2d-buchner:320:120 hydrostatic-3d:20:90 dam-break-2d:320:120 hydrostatic-3d:40:200; do
+  IFS=: read -r scene n limit <<< "$run"
+  timeout $limit python3 -m studies.cli run $scene --n $n --backend cuda --out $OUT/$scene-n$n.nc > $OUT/$scene-n$n.log 2>&1; snap
 done
 ;;
 *) echo "card_batch.sh: part must be 0 to 8, not '$1'" >&2; exit 2 ;;

@@ -99,6 +99,8 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None):
                                                            "render_points_as_spheres": True}
         bar = {"title": label, "color": "black", "vertical": True, "fmt": _format(bounds), "position_x": 0.86,
                "position_y": 0.15, "height": 0.7}
+        if (hi[0] - lo[0]) > 1.2 * (hi[1] - lo[1]):  # a wide box reaches the right edge: the bar goes below it
+            bar.update(vertical=False, position_x=0.2, position_y=0.04, width=0.6, height=0.08)
         actor = plotter.add_mesh(cloud, scalars=label, cmap="viridis", clim=bounds, scalar_bar_args=bar, **style)
         if dim == 3:
             actor.mapper.scale_array = "radius"
