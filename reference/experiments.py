@@ -27,6 +27,8 @@ def surge_front():
     return {label: (np.asarray(d["T"], float), np.asarray(d[d.dtype.names[-1]], float)) for label, d in out.items()}
 
 
+# Buchner's experiment on Marrone et al.'s time axis: the one series with P1 and P2 both
+MEASURED = "Buchner 2002, experiment (Marrone's time axis)"
 EXPERIMENTS = ("Koshizuka & Oka 1996", "Martin & Moyce 1952 (a = 1.125 in)", "Martin & Moyce 1952 (a = 2.25 in)")
 
 
@@ -40,7 +42,7 @@ def wall_pressure():
     out = {"P1": {"Buchner 2002": (buchner["T"][order], buchner["p_over_rhogH"][order])}, "P2": {}}
     for probe in ("P1", "P2"):
         rows = marrone[marrone["probe"] == probe]
-        out[probe]["Buchner 2002 (Marrone's axis)"] = (rows["T"], rows["p_exp_interp"])
+        out[probe][MEASURED] = (rows["T"], rows["p_exp_interp"])
         for k in (40, 80, 320):
             out[probe][f"Marrone 2011 delta-SPH, H/dx = {k}"] = (rows["T"], rows[f"p_h{k}"])
     return out

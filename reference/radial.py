@@ -16,7 +16,7 @@ import time
 import numba
 import numpy as np
 
-from reference.finite_volume import NG, START_CFL_FACTOR, START_STEPS, _fill_ghosts, make_bodies
+from reference.finite_volume import NG, _fill_ghosts, make_bodies, step_size
 
 DIMS = (2, 3)
 _SOLVERS = {}
@@ -62,8 +62,7 @@ def make_solver(flux, limiter, dim):
             rate = 0.0
             for k in range(n):
                 rate = max(rate, signal(k + NG, w, g) * area[k + 1] / volume[k])
-            c = cfl * START_CFL_FACTOR if steps < START_STEPS else cfl
-            dt = min(c / rate, t_end - t)
+            dt = step_size(rate, steps, cfl, 1.0, t_end - t)
             for k in range(n + 2):
                 faces(k, w, face, 0.5 * dt / dr, g)
                 # the geometric source over the half step, at the centre of cell k - 1

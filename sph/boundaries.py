@@ -122,10 +122,9 @@ def make_boundary(dim, modes):
             if (wrap >> k) & 1:  # a periodic axis's grid starts at its box's lower end
                 s.pos[k, i] = s.grid_f[k] + (s.pos[k, i] - s.grid_f[k]) % s.grid_f[2 * dim + k]
             if (walled >> k) & 1:
-                side = s.grid_f[wall_lo + k] if s.pos[k, i] < s.grid_f[wall_lo + k] else (
-                    s.grid_f[wall_hi + k] if s.pos[k, i] > s.grid_f[wall_hi + k] else s.pos[k, i])
-                if side != s.pos[k, i]:
-                    s.pos[k, i] = 2.0 * side - s.pos[k, i]
+                x, below, above = s.pos[k, i], s.grid_f[wall_lo + k], s.grid_f[wall_hi + k]
+                if x < below or x > above:
+                    s.pos[k, i] = 2.0 * (below if x < below else above) - x
                     s.vel[k, i] = -s.vel[k, i]
         if s.grid_f[open_end] != 0.0 and not lo <= s.pos[0, i] <= hi:
             s.kind[i] = FROZEN

@@ -107,12 +107,11 @@ class Scene:
             a = getattr(self, name)
             if a.shape != (self.n,):
                 bad(f"{name}.shape", a.shape, f"must be ({self.n},)")
-            # without the energy equation e is carried along unused
-            ok = np.isfinite(a) & ((a > 0) if name != "e" or "energy" in self.terms else (a >= 0))
+            positive = name != "e" or "energy" in self.terms  # without the energy equation e is carried unused
+            ok = np.isfinite(a) & ((a > 0) if positive else (a >= 0))
             if not np.all(ok):
                 i = int(np.argmax(~ok))
-                bad(f"{name}[{i}]", float(a[i]), "must be finite and > 0" if name != "e" or "energy" in self.terms
-                    else "must be finite and >= 0")
+                bad(f"{name}[{i}]", float(a[i]), f"must be finite and {'>' if positive else '>='} 0")
         if not self.gamma > 1.0:
             bad("gamma", self.gamma, "must be > 1")
         if not self.t_end > 0.0:

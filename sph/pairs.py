@@ -47,8 +47,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
     divergence = "continuity-density" in terms or switch
     adaptive = "adaptive-h" in terms
     pressure_energy = "pressure-energy" in terms
+    liquid = "tait-eos" in terms
     # a liquid under gravity: wall images and density diffusion see the hydrostatic state
-    hydrostatic = "tait-eos" in terms and "gravity" in terms
+    hydrostatic = liquid and "gravity" in terms
     top = dim - 1
     visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
@@ -193,7 +194,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                             pe = gm2 * ei * e[u]
                             coef = m[u] * (pe * (inv_pi + 1.0 / pj) + pij) * f
                             dei += m[u] * (pe * inv_pi + 0.5 * pij) * f * vr
-                        elif hydrostatic and mirror != 0:  # a wall pushes a liquid and never pulls it in
+                        elif liquid and mirror != 0:  # a wall pushes a liquid and never pulls it in
                             coef = m[u] * (max(pri + pj * inv_rhoj * inv_rhoj, 0.0) + pij) * f
                         else:
                             coef = m[u] * (pri + pj * inv_rhoj * inv_rhoj + pij) * f

@@ -88,7 +88,7 @@ def peak_errors(sol, probe="P1"):
     """The run's first impact peak at a probe against Buchner's: (T, value) of each and
     the relative errors of the time and the value."""
     run = first_peak(*pressure(sol, probe))
-    measured = first_peak(*experiments.wall_pressure()[probe]["Buchner 2002 (Marrone's axis)"])
+    measured = first_peak(*experiments.wall_pressure()[probe][experiments.MEASURED])
     return {"run": run, "measured": measured, "time_error": abs(run[0] - measured[0]) / measured[0],
             "value_error": abs(run[1] - measured[1]) / measured[1]}
 
@@ -143,13 +143,12 @@ def figure(solutions, problem, path):
         measured = experiments.wall_pressure()
         for ax, probe in zip(axes, probes):
             for label, (T, p) in measured[probe].items():
-                style = dict(color="k", lw=1) if label.startswith("Buchner") else dict(lw=0.8, alpha=0.6)
                 if label == "Buchner 2002":
                     ax.plot(T, p, "k.", ms=3, label=label)
                 elif label.startswith("Buchner"):
-                    ax.plot(T, p, "-", label=label + " (experiment)", **style)
+                    ax.plot(T, p, "k-", lw=1, label=label)
                 else:
-                    ax.plot(T, p, "--", label=label, **style)
+                    ax.plot(T, p, "--", lw=0.8, alpha=0.6, label=label)
             for label, sol in solutions.items():
                 ax.plot(*pressure(sol, probe), lw=1.4, label=label)
             # the measured range and a little more: a coarse run's impact spikes reach far past it

@@ -19,7 +19,7 @@ def run_liquid(problem, method, backend="auto", frames=FRAMES, on_frame=None):
     scene = scenes.build(problem, method)
     recorder = Recorder(problem, scene, problem.spacing(method["n"]))
     start = {"kind": np.zeros(scene.n, np.int32), "pos": scene.pos, "m": scene.m, "rho": scene.rho,
-             "p": engine.eos_host(scene, scene.rho, scene.e)[0], "vel": scene.vel, "t": 0.0}
+             "p": engine.eos_host(scene, scene.rho, scene.e)[0], "t": 0.0}
     recorder(start)
 
     def take(frame):

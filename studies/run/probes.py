@@ -38,8 +38,9 @@ class Recorder:
         self.weights = _weights(scene.kernel, self.dim)
         top = problem.box[-1][1]
         self.heights = np.arange(0.0, top + 0.25 * dx, 0.25 * dx)
-        self.t, self.front, self.p, self.height = [], [], {k: [] for k in problem.probes}, \
-            {k: [] for k in problem.gauges}
+        self.t, self.front = [], []
+        self.p = {k: [] for k in problem.probes}
+        self.height = {k: [] for k in problem.gauges}
 
     def __call__(self, frame):
         liquid = frame["kind"] == 0
@@ -52,7 +53,8 @@ class Recorder:
         for name, point in self.problem.probes.items():
             near = tree.query_ball_point(point, reach)
             w = self.weights(np.linalg.norm(pos[:, near].T - np.asarray(point), axis=1), 1.0 / self.h) * volume[near]
-            self.p[name].append(float(np.sum(w * frame["p"][liquid][near]) / np.sum(w)) if np.sum(w) > 0 else 0.0)
+            total = np.sum(w)
+            self.p[name].append(float(np.sum(w * frame["p"][liquid][near]) / total) if total > 0 else 0.0)
         for name, where in self.problem.gauges.items():
             line = np.column_stack([np.broadcast_to(np.asarray(where), (self.heights.size, self.dim - 1)),
                                     self.heights])
