@@ -15,11 +15,14 @@ import math
 
 import numba
 
+from sph import strength
 from sph import terms as T
 from sph.boundaries import BOUNDARY_MODES, make_boundary, wrap_mask
 from sph.neighbours import make_search
-from sph.pairs import ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, SWITCH_SIGMA, make_eos, make_pairs
-from sph.state import DONE, DT, DT_FAIL, DT_FLOOR, DT_MIN, FROZEN, NO_FAIL, STEPS, T as TIME, T_END
+from sph.pairs import (ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, JC_B, JC_N, SHEAR, STRESS_EPS, SWITCH_SIGMA,
+                       YIELD, make_eos, make_pairs)
+from sph.state import (DONE, DT, DT_FAIL, DT_FLOOR, DT_MIN, FROZEN, NO_FAIL, STEPS, TENSOR, T as TIME, T_END, XX,
+                       XY, YY)
 
 # adaptive h: Newton iterations at most, and the relative change in h that ends them
 H_ITERATIONS = 30
@@ -43,6 +46,9 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     pressure_energy = "pressure-energy" in terms
     energy = "energy" in terms
     gravity = "gravity" in terms
+    elastic = "elastic" in terms
+    plastic = "von-mises" in terms
+    art = "artificial-stress" in terms
     eos = make_eos(terms)
     modes = tuple(BOUNDARY_MODES[b] for b in boundaries)
     search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
@@ -132,10 +138,43 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                 solve_alone(i, True, 0, 0, 0, s)
 
     @numba.njit(inline="always")
-    def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s):
-        """Particle i's rates (gravity pulls along the last axis) and step limit from its
-        pair sums."""
+    def stress_store(i, grad, s):
+        """A solid's dS/dt from its velocity gradient's sums, -(1 / rho_i) sum_j m_j
+        (v_i - v_j)_a dW/dx_b."""
+        k = -1.0 / s.rho[i]
+        g = (grad[0] * k, grad[1] * k, grad[2] * k, grad[3] * k, grad[4] * k, grad[5] * k, grad[6] * k,
+             grad[7] * k, grad[8] * k)
+        rate = strength.stress_rate(g, (s.S[0, i], s.S[1, i], s.S[2, i], s.S[3, i], s.S[4, i], s.S[5, i]),
+                                    s.par[SHEAR])
+        for c in range(TENSOR):
+            s.dS[c, i] = rate[c]
+
+    @numba.njit(inline="always")
+    def stress_close(i, s):
+        """After S moved (both halves of a step): back to the yield surface (von-mises),
+        the plastic strain taking each return's increment, so that a step's two add up to
+        the stress it removed; then the artificial stress of the new total stress."""
+        if plastic:
+            y = strength.yield_stress(s.eps_p[i], s.par[YIELD], s.par[JC_B], s.par[JC_N])
+            factor, deps = strength.radial_return(
+                (s.S[0, i], s.S[1, i], s.S[2, i], s.S[3, i], s.S[4, i], s.S[5, i]), y, s.par[SHEAR])
+            if factor < 1.0:
+                for c in range(TENSOR):
+                    s.S[c, i] *= factor
+                s.eps_p[i] += deps
+        if art:
+            p = s.p[i]
+            rxx, ryy, rxy = strength.artificial_stress(s.S[XX, i] - p, s.S[YY, i] - p if dim > 1 else 0.0,
+                                                       s.S[XY, i], s.rho[i], s.par[STRESS_EPS])
+            s.R[XX, i], s.R[YY, i], s.R[XY, i] = rxx, ryy, rxy
+
+    @numba.njit(inline="always")
+    def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, s):
+        """Particle i's rates (gravity pulls along the last axis; a solid's stress rate)
+        and step limit from its pair sums."""
         par = s.par
+        if elastic:
+            stress_store(i, grad, s)
         if gravity:
             if dim == 2:
                 a1 -= par[G]
@@ -180,8 +219,8 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
         for k in range(lo, hi):
             i = numba.uint64(k)
             if s.kind[i] != FROZEN:
-                a0, a1, a2, dei, drhoi, divi, vsig = force_sums(i, 0, 1, s)
-                force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s)
+                a0, a1, a2, dei, drhoi, divi, vsig, grad = force_sums(i, 0, 1, s)
+                force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, s)
 
     @body
     def advance(lo, hi, s):
@@ -216,6 +255,11 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                 rho[i] += s.drho[i] * dt
                 s.drho_old[i] = s.drho[i]
                 s.p[i], s.c[i] = eos(rho[i], e[i], s.par)
+            if elastic:
+                for c in range(TENSOR):
+                    s.S[c, i] += s.dS[c, i] * dt
+                    s.dS_old[c, i] = s.dS[c, i]
+                stress_close(i, s)
 
     @body
     def correct(lo, hi, s):
@@ -248,6 +292,10 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             if continuity:
                 rho[i] += (s.drho[i] - s.drho_old[i]) * half
                 s.p[i], s.c[i] = eos(rho[i], e[i], s.par)
+            if elastic:
+                for c in range(TENSOR):
+                    s.S[c, i] += (s.dS[c, i] - s.dS_old[c, i]) * half
+                stress_close(i, s)
             if not (rho[i] > 0.0 and math.isfinite(rho[i])):
                 code = 1
             if code != 0:
@@ -291,5 +339,6 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             "cell_of": cell_of, "keys": keys, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": "density-diffusion" in terms,
+            "elastic": elastic,
             "divergence": continuity or switch, "density_sums": density_sums,
             "make_density_solver": make_density_solver, "force_sums": force_sums, "force_store": force_store}

@@ -77,9 +77,15 @@ def make_boundary(dim, modes):
         return r0, r1, r2
 
     @numba.njit(inline="always")
+    def image_flip(k, mirror):
+        """-1 where an image is mirrored across axis k's wall, else 1: a vector's axis-k
+        component takes it, a tensor's (a, b) component the product of a's and b's."""
+        return -1.0 if (mirror >> (2 * k)) & 3 else 1.0
+
+    @numba.njit(inline="always")
     def image_vel(j, k, s, mirror):
         """Axis-k velocity of j's image: reversed in a mirror across that axis's wall."""
-        return -s.vel[k, j] if (mirror >> (2 * k)) & 3 else s.vel[k, j]
+        return image_flip(k, mirror) * s.vel[k, j]
 
     @numba.njit(inline="always")
     def images(i, s):
@@ -129,5 +135,5 @@ def make_boundary(dim, modes):
         if s.grid_f[open_end] != 0.0 and not lo <= s.pos[0, i] <= hi:
             s.kind[i] = FROZEN
 
-    return SimpleNamespace(separation=separation, image_vel=image_vel, images=images, image_kind=image_kind,
-                           after_drift=after_drift)
+    return SimpleNamespace(separation=separation, image_vel=image_vel, image_flip=image_flip, images=images,
+                           image_kind=image_kind, after_drift=after_drift)

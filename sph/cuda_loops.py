@@ -184,6 +184,7 @@ def build(bodies, stamped=False):
     density_dys = adaptive and bodies["pressure_energy"]
     force_a12_drho = bodies["dim"] > 1 or bodies["diffusion"]
     force_div = bodies["divergence"]
+    elastic = bodies["elastic"]
 
     @device
     def team_sums(busy, i, hi, lane, t, buf, s):
@@ -217,8 +218,9 @@ def build(bodies, stamped=False):
         n = s.m.size
         active = i < n and s.kind[min(i, n - 1)] != FROZEN
         a0, a1, a2, dei, drhoi, divi, vsig = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        grad = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         if active:
-            a0, a1, a2, dei, drhoi, divi, vsig = force_sums(i, lane, TEAM, s)
+            a0, a1, a2, dei, drhoi, divi, vsig, grad = force_sums(i, lane, TEAM, s)
         buf[t, 0], buf[t, 1], buf[t, 2] = a0, dei, vsig
         a0, dei, vsig = _team_combine(buf, t, lane, 3, 2)
         if force_a12_drho:
@@ -227,8 +229,16 @@ def build(bodies, stamped=False):
         if force_div:
             buf[t, 0] = divi
             divi, _, _ = _team_combine(buf, t, lane, 1, -1)
+        if elastic:  # the velocity gradient's sums, a row at a time
+            buf[t, 0], buf[t, 1], buf[t, 2] = grad[0], grad[1], grad[2]
+            g0, g1, g2 = _team_combine(buf, t, lane, 3, -1)
+            buf[t, 0], buf[t, 1], buf[t, 2] = grad[3], grad[4], grad[5]
+            g3, g4, g5 = _team_combine(buf, t, lane, 3, -1)
+            buf[t, 0], buf[t, 1], buf[t, 2] = grad[6], grad[7], grad[8]
+            g6, g7, g8 = _team_combine(buf, t, lane, 3, -1)
+            grad = (g0, g1, g2, g3, g4, g5, g6, g7, g8)
         if active and lane == 0:
-            force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, s)
+            force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, s)
             return s.dt_i[i]
         return math.inf
 

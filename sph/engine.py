@@ -18,7 +18,8 @@ from sph.neighbours import LEVELS_MAX
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
-         "pressure-energy", "tait-eos", "gravity", "no-tension")
+         "pressure-energy", "tait-eos", "gravity", "no-tension", "stiff-eos", "elastic", "von-mises",
+         "artificial-stress")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -75,6 +76,13 @@ class Scene:
     rho0: float = 1.0           # tait-eos: the reference density
     c0: float = 1.0             # tait-eos: the sound speed at rho0
     g: float = 0.0              # gravity: its acceleration, downward along the last axis
+    shear: float = 0.0          # elastic: the shear modulus G (stiff-eos: K = rho0 c0^2)
+    yield_stress: float = 0.0   # von-mises: the yield stress, Johnson & Cook's A
+    jc_b: float = 0.0           # von-mises: Johnson & Cook's hardening B (0: perfectly plastic)
+    jc_n: float = 1.0           # von-mises: Johnson & Cook's hardening exponent n
+    stress_eps: float = 0.3     # artificial-stress: Monaghan's epsilon
+    stress_n: float = 4.0       # artificial-stress: the exponent of W / W(dp)
+    dp: float = 0.0             # artificial-stress: the initial particle spacing
     precision: str = "float64"  # storage of the fields not ACCUMULATED (PRECISIONS)
     frozen: np.ndarray = None
     name: str = "scene"
@@ -130,6 +138,18 @@ class Scene:
                 bad(name, getattr(self, name), "must be > 0")
         if not self.g >= 0.0:
             bad("g", self.g, "must be >= 0 (gravity pulls down the last axis)")
+        for name, term in (("shear", "elastic"), ("yield_stress", "von-mises"), ("dp", "artificial-stress")):
+            value = getattr(self, name)
+            if not (value > 0.0 if term in self.terms else value >= 0.0):
+                bad(name, value, f"must be {'> 0 with ' + term if term in self.terms else '>= 0'}")
+        for name in ("jc_b", "stress_eps"):
+            if not getattr(self, name) >= 0.0:
+                bad(name, getattr(self, name), "must be >= 0")
+        for name in ("jc_n", "stress_n"):
+            if not getattr(self, name) > 0.0:
+                bad(name, getattr(self, name), "must be > 0")
+        if "artificial-stress" in self.terms and self.dim == 3:
+            bad("terms", list(self.terms), "artificial-stress is built for 1D and 2D (its principal axes in 2D)")
         if "gravity" in self.terms and self.dim == 1:
             bad("terms", list(self.terms), "gravity pulls along the last axis of a 2D or 3D scene")
         if self.precision not in PRECISIONS:
@@ -167,23 +187,31 @@ def check_terms(terms):
         bad(f"need exactly one of {', '.join(DENSITY_TERMS)}")
     if "momentum" not in terms:
         bad("needs 'momentum'")
-    if "tait-eos" in terms:
-        energy = "acts on the energy, which a liquid's Tait pressure does not depend on"
-        gas_only = {"energy": energy, "pressure-energy": energy, "artificial-conductivity": energy,
-                    "adaptive-h": "is built for a gas only"}
-        for term, why in gas_only.items():
-            if term in terms:
-                bad(f"{term} {why}")
-    elif "energy" not in terms:
-        bad("gas dynamics needs 'energy' (a liquid: 'tait-eos')")
+    if "tait-eos" in terms and "stiff-eos" in terms:
+        bad("one equation of state: tait-eos (a liquid) or stiff-eos (a solid)")
+    for eos, matter in (("tait-eos", "a liquid's Tait pressure"), ("stiff-eos", "a solid's pressure")):
+        if eos in terms:
+            energy = f"acts on the energy, which {matter} does not depend on"
+            gas_only = {"energy": energy, "pressure-energy": energy, "artificial-conductivity": energy,
+                        "adaptive-h": "is built for a gas only"}
+            for term, why in gas_only.items():
+                if term in terms:
+                    bad(f"{term} {why}")
+    if "energy" not in terms and "tait-eos" not in terms and "stiff-eos" not in terms:
+        bad("gas dynamics needs 'energy' (a liquid: 'tait-eos', a solid: 'stiff-eos')")
     needs = {"density-diffusion": ("continuity-density", "acts on continuity-density only"),
              "adaptive-h": ("summation-density", "is solved with summation-density"),
              "pressure-energy": ("summation-density", "is built on summation-density"),
              "viscosity-switch": ("monaghan-viscosity", "needs monaghan-viscosity"),
-             "no-tension": ("tait-eos", "floors a liquid's pressure (tait-eos)")}
+             "no-tension": ("tait-eos", "floors a liquid's pressure (tait-eos)"),
+             "elastic": ("stiff-eos", "is a solid's deviatoric stress, with stiff-eos its pressure"),
+             "von-mises": ("elastic", "limits the deviatoric stress of elastic"),
+             "artificial-stress": ("elastic", "acts on a solid's stress (elastic)")}
     for term, (other, why) in needs.items():
         if term in terms and other not in terms:
             bad(f"{term} {why}")
+    if "elastic" in terms and "continuity-density" not in terms:
+        bad("elastic needs continuity-density (its stress and density move together, step by step)")
 
 
 # adaptive h may grow to this factor of the scene's largest initial h: the cells are made
@@ -284,12 +312,19 @@ def initial_state(scene):
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
         "fail": np.array([S.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
         "code": z(n, np.int64),
-        "par": np.array([float(getattr(scene, name)) for name in PAR])})
+        "par": np.array([float(getattr(scene, name)) for name in PAR]),
+        "eps_p": z(n, np.float64)})
+    # a solid's stress tensors; none (0 rows) where the scene has no strength
+    rows = S.TENSOR if "elastic" in scene.terms else 0
+    state.update({name: z((rows, n), np.float64) for name in ("S", "dS", "dS_old", "R")})
     return {k: state[k] for k in STATE}
 
 
 def eos_host(scene, rho, e):
     """(p, c) of the scene's equation of state, on the host."""
+    if "stiff-eos" in scene.terms:
+        shear = scene.shear if "elastic" in scene.terms else 0.0
+        return scene.c0**2 * (rho - scene.rho0), np.sqrt(scene.c0**2 + 4.0 * shear / (3.0 * rho))
     if "tait-eos" in scene.terms:
         ratio = rho / scene.rho0
         p = scene.rho0 * scene.c0**2 / scene.gamma * (ratio**scene.gamma - 1.0)
@@ -351,15 +386,15 @@ def make_backend(name, scene, threads="adaptive"):
     return CpuBackend(compiled_bodies(scene), scene.n, threads)
 
 
-OUTPUT = ("pid", "pos", "vel", "rho", "e", "p", "m", "h", "kind")
+OUTPUT = ("pid", "pos", "vel", "rho", "e", "p", "m", "h", "kind", "S", "eps_p")
 
 
 def pressure(state, gamma, terms):
     """The pressure the scheme works with, per particle of an output state: with
     pressure-energy the smoothed one of the last density pass (its energies are the
-    step's predicted ones, O(dt^2) from the final ones), a liquid's from Tait's equation,
-    else (gamma - 1) rho e."""
-    if "pressure-energy" in terms or "tait-eos" in terms:
+    step's predicted ones, O(dt^2) from the final ones), a liquid's or a solid's from its
+    equation of state, else (gamma - 1) rho e."""
+    if "pressure-energy" in terms or "tait-eos" in terms or "stiff-eos" in terms:
         return state["p"]
     return (gamma - 1.0) * state["rho"] * state["e"]
 

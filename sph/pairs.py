@@ -9,19 +9,26 @@ import math
 
 import numba
 
+from sph import strength
 from sph import terms as T
 from sph.kernels import SUPPORT, make_kernel
+from sph.state import XX, XY, XZ, YY, YZ, ZZ
 
 # par slots: the scene's parameters of the same names, read at run time
 PAR = ("gamma", "alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta", "alpha_min", "switch_sigma",
-       "eta", "rho0", "c0", "g")
-GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA, RHO0, C0, G = range(len(PAR))
+       "eta", "rho0", "c0", "g", "shear", "yield_stress", "jc_b", "jc_n", "stress_eps", "stress_n", "dp")
+(GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA, RHO0, C0, G, SHEAR,
+ YIELD, JC_B, JC_N, STRESS_EPS, STRESS_N, DP) = range(len(PAR))
 
 
 def make_eos(terms):
-    """eos(rho, e, par) -> (p, c): Tait's liquid (tait-eos; with no-tension its pressure
-    floored at zero) or the gamma-law gas."""
-    if "tait-eos" in terms and "no-tension" in terms:
+    """eos(rho, e, par) -> (p, c): a solid's (stiff-eos), Tait's liquid (tait-eos; with
+    no-tension its pressure floored at zero) or the gamma-law gas."""
+    if "stiff-eos" in terms:
+        @numba.njit(inline="always")
+        def eos(rho, e, par):
+            return strength.stiff(rho, par[RHO0], par[C0], par[SHEAR])
+    elif "tait-eos" in terms and "no-tension" in terms:
         @numba.njit(inline="always")
         def eos(rho, e, par):
             p, c = T.tait(rho, par[RHO0], par[C0], par[GAMMA])
@@ -50,11 +57,13 @@ def make_pairs(dim, kernel, terms, search, boundary):
     liquid = "tait-eos" in terms
     # a liquid under gravity: wall images and density diffusion see the hydrostatic state
     hydrostatic = liquid and "gravity" in terms
+    elastic = "elastic" in terms
+    art = "artificial-stress" in terms
     top = dim - 1
     visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
-    images, image_kind, separation, image_vel = (boundary.images, boundary.image_kind, boundary.separation,
-                                                 boundary.image_vel)
+    images, image_kind, separation, image_vel, flip = (boundary.images, boundary.image_kind, boundary.separation,
+                                                       boundary.image_vel, boundary.image_flip)
 
     @numba.njit(inline="always")
     def density_sums(i, hi, lane, lanes, s):
@@ -113,7 +122,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
     @numba.njit(inline="always")
     def force_sums(i, lane, lanes, s):
         """Particle i's pair sums for the forces: acceleration, de/dt, the diffusion part
-        of drho/dt, sum m_j v_ij . grad W_ij, and the largest signal speed."""
+        of drho/dt, sum m_j v_ij . grad W_ij, the largest signal speed, and for a solid
+        the sums sum_j m_j (v_i - v_j)_a dW_ij/dx_b (index 3 a + b) of its velocity
+        gradient (zeros otherwise)."""
         vel, m, h, rho, e, p, c, omega, par = s.vel, s.m, s.h, s.rho, s.e, s.p, s.c, s.omega, s.par
         alpha, beta, eps, alpha_u, delta = par[ALPHA], par[BETA], par[EPS], par[ALPHA_U], par[DELTA]
         gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
@@ -131,10 +142,18 @@ def make_pairs(dim, kernel, terms, search, boundary):
         divi = 0.0  # sum m_j v_ij . grad W_ij = -rho_i div v_i
         ai = s.alpha[i] if switch else alpha
         vsig = 2.0 * ci
+        # a solid: S_i / rho_i^2 and the artificial stress R_i (already over rho_i^2)
+        q = 1.0 / (rhoi * rhoi)
+        sxx, syy, szz = (s.S[XX, i] * q, s.S[YY, i] * q, s.S[ZZ, i] * q) if elastic else (0.0, 0.0, 0.0)
+        sxy, sxz, syz = (s.S[XY, i] * q, s.S[XZ, i] * q, s.S[YZ, i] * q) if elastic else (0.0, 0.0, 0.0)
+        rxx, ryy, rxy = (s.R[XX, i], s.R[YY, i], s.R[XY, i]) if art else (0.0, 0.0, 0.0)
+        # sum m_j (v_i - v_j)_a dW/dx_b, the velocity gradient's sums
+        g00, g01, g02, g10, g11, g12, g20, g21, g22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         seen = 0
         li = level_of(i, s)
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
+            fx, fy, fz = flip(0, mirror), flip(1, mirror), flip(2, mirror)
             for level in range(levels(s)):
                 for o in range(segments(i, li, level, s)):
                     start, count = segment(i, li, level, o, s)
@@ -204,6 +223,46 @@ def make_pairs(dim, kernel, terms, search, boundary):
                             a1 -= coef * r1
                         if dim > 2:
                             a2 -= coef * r2
+                        if elastic:
+                            # sigma_i / rho_i^2 + sigma_j / rho_j^2 beyond the pressure, a mirror
+                            # image's tensor reflected across its walls
+                            qj = inv_rhoj * inv_rhoj
+                            txx = sxx + s.S[XX, u] * qj
+                            txy = sxy + fx * fy * s.S[XY, u] * qj
+                            tyy = syy + s.S[YY, u] * qj
+                            if art:  # Monaghan (2000): (R_i + R_j) (W_ij / W(dp))^n
+                                x = r * inv_rh
+                                wn = (w(r, x) / w(par[DP], x)) ** par[STRESS_N]
+                                txx += wn * (rxx + s.R[XX, u])
+                                txy += wn * (rxy + fx * fy * s.R[XY, u])
+                                tyy += wn * (ryy + s.R[YY, u])
+                            mf = m[u] * f
+                            if dim == 1:
+                                a0 += mf * txx * r0
+                                g00 += mf * v0 * r0
+                            elif dim == 2:
+                                a0 += mf * (txx * r0 + txy * r1)
+                                a1 += mf * (txy * r0 + tyy * r1)
+                                g00 += mf * v0 * r0
+                                g01 += mf * v0 * r1
+                                g10 += mf * v1 * r0
+                                g11 += mf * v1 * r1
+                            else:
+                                txz = sxz + fx * fz * s.S[XZ, u] * qj
+                                tyz = syz + fy * fz * s.S[YZ, u] * qj
+                                tzz = szz + s.S[ZZ, u] * qj
+                                a0 += mf * (txx * r0 + txy * r1 + txz * r2)
+                                a1 += mf * (txy * r0 + tyy * r1 + tyz * r2)
+                                a2 += mf * (txz * r0 + tyz * r1 + tzz * r2)
+                                g00 += mf * v0 * r0
+                                g01 += mf * v0 * r1
+                                g02 += mf * v0 * r2
+                                g10 += mf * v1 * r0
+                                g11 += mf * v1 * r1
+                                g12 += mf * v1 * r2
+                                g20 += mf * v2 * r0
+                                g21 += mf * v2 * r1
+                                g22 += mf * v2 * r2
                         if conductivity:
                             dei += m[u] * T.price_conductivity(ei, e[u], pi, pj, rhoi, rhoj, alpha_u) * f * r
                         if divergence:
@@ -219,6 +278,6 @@ def make_pairs(dim, kernel, terms, search, boundary):
                             drhoi += delta * hij * (ci + cj) * m[u] * inv_rhoj * jump * f
                         sig = T.signal_velocity(ci, cj, vr * inv_r)
                         vsig = sig if sig > vsig else vsig  # max() orders NaNs too, some eight instructions
-        return a0, a1, a2, dei, drhoi, divi, vsig
+        return a0, a1, a2, dei, drhoi, divi, vsig, (g00, g01, g02, g10, g11, g12, g20, g21, g22)
 
     return density_sums, force_sums

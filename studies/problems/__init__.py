@@ -16,12 +16,13 @@ from studies.problems.liquid import Liquid
 from studies.problems.piecewise import Piecewise
 from studies.problems.riemann import Riemann
 from studies.problems.sedov import Sedov
+from studies.problems.solid import Piston
 from studies.problems.square import Square
 from studies.problems.vortex import Vortex
 
 CATALOG = Path(__file__).parent
 KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square, IsentropicVortex,
-                                         Liquid)}
+                                         Liquid, Piston)}
 
 
 def parse(data, name="<problem>"):

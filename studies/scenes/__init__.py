@@ -175,4 +175,4 @@ def build(problem, method, name=None):
                  gamma=problem.gamma, t_end=problem.t_end, domain=domain, terms=tuple(method["terms"]),
                  kernel=method["kernel"], boundary=boundary, precision=method["precision"], frozen=lat.frozen,
                  name=name or problem.name, full_domain_particles=lat.full, box=lat.box,
-                 transverse=lat.modes, **coefficients, **problem.constants())
+                 transverse=lat.modes, dp=float(lat.spacing.max()), **coefficients, **problem.constants())

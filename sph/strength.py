@@ -1,0 +1,89 @@
+"""A solid's formulas, particle by particle: the stiff equation of state, the deviatoric
+stress rate with the Jaumann rotation (Gray, Monaghan & Swift 2001), von Mises' yield with
+Johnson & Cook's strain hardening, and Monaghan's (2000) artificial stress; plain numba
+functions, compiled for both backends.
+
+Tensors are 6-tuples of a symmetric 3 x 3 tensor's components (sph.state: XX, YY, ZZ, XY,
+XZ, YZ); a velocity gradient is a 9-tuple, G[3 a + b] = dv_a / dx_b. In 1D and 2D the
+axes a scene lacks have no gradient, and the stress is that of uniaxial or plane strain:
+ZZ (and YY in 1D) still follow from the in-plane strain rate."""
+import math
+
+import numba
+
+
+@numba.njit(inline="always")
+def stiff(rho, rho0, c0, shear):
+    """Pressure and signal speed of a solid: p = c0^2 (rho - rho0), the linear equation of
+    state with bulk modulus K = rho0 c0^2, tension where rho < rho0; the speed is the
+    longitudinal wave's, sqrt(c0^2 + 4 G / (3 rho)), the fastest an elastic solid carries
+    (with shear = 0 the bulk sound speed)."""
+    return c0 * c0 * (rho - rho0), math.sqrt(c0 * c0 + 4.0 * shear / (3.0 * rho))
+
+
+@numba.njit(inline="always")
+def stress_rate(g, s, shear):
+    """dS/dt = 2 G (eps' ) + Omega S - S Omega: Hooke's law for the deviatoric strain rate
+    eps' = eps - tr(eps) I / 3, eps = (G + G^T) / 2, and the Jaumann terms with the spin
+    Omega = (G - G^T) / 2, which turn S with the material (a rigid rotation leaves its
+    invariants alone)."""
+    xx, yy, zz, xy, xz, yz = s
+    gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz = g
+    third = (gxx + gyy + gzz) / 3.0
+    exy, exz, eyz = 0.5 * (gxy + gyx), 0.5 * (gxz + gzx), 0.5 * (gyz + gzy)
+    wxy, wxz, wyz = 0.5 * (gxy - gyx), 0.5 * (gxz - gzx), 0.5 * (gyz - gzy)  # Omega_ab; Omega_ba = -Omega_ab
+    two_g = 2.0 * shear
+    # (Omega S - S Omega)_ab, written out with Omega's antisymmetry
+    rxx = 2.0 * (wxy * xy + wxz * xz)
+    ryy = 2.0 * (-wxy * xy + wyz * yz)
+    rzz = -2.0 * (wxz * xz + wyz * yz)
+    rxy = wxy * (yy - xx) + wxz * yz + wyz * xz
+    rxz = wxz * (zz - xx) + wxy * yz - wyz * xy
+    ryz = wyz * (zz - yy) - wxy * xz - wxz * xy
+    return (two_g * (gxx - third) + rxx, two_g * (gyy - third) + ryy, two_g * (gzz - third) + rzz,
+            two_g * exy + rxy, two_g * exz + rxz, two_g * eyz + ryz)
+
+
+@numba.njit(inline="always")
+def von_mises(s):
+    """The equivalent stress sqrt(3 J2), J2 = S : S / 2."""
+    xx, yy, zz, xy, xz, yz = s
+    return math.sqrt(1.5 * (xx * xx + yy * yy + zz * zz + 2.0 * (xy * xy + xz * xz + yz * yz)))
+
+
+@numba.njit(inline="always")
+def yield_stress(eps_p, y0, b, n):
+    """Johnson & Cook's strain hardening, Y = A + B eps_p^n (A = y0; b = 0: perfectly
+    plastic). The strain-rate and thermal factors of their model are not included."""
+    if b == 0.0 or eps_p <= 0.0:
+        return y0
+    return y0 + b * eps_p ** n
+
+
+@numba.njit(inline="always")
+def radial_return(s, y, shear):
+    """(factor, plastic strain increment): the stress S scaled by factor lies on or inside
+    the yield surface sqrt(3 J2) = y (Wilkins' radial return), and the equivalent plastic
+    strain the step added, (sqrt(3 J2) - y) / (3 G)."""
+    q = von_mises(s)
+    if q <= y:
+        return 1.0, 0.0
+    return y / q, (q - y) / (3.0 * shear)
+
+
+@numba.njit(inline="always")
+def artificial_stress(sxx, syy, sxy, rho, eps):
+    """Monaghan's (2000) artificial stress for the in-plane total stress (sxx, syy, sxy;
+    tension positive) of a particle of density rho: in the principal frame each tensile
+    component s_k gets R_k = -eps s_k / rho^2 (compressive ones none), turned back.
+    Returns (Rxx, Ryy, Rxy)."""
+    mean = 0.5 * (sxx + syy)
+    half = 0.5 * (sxx - syy)
+    radius = math.sqrt(half * half + sxy * sxy)
+    s1, s2 = mean + radius, mean - radius
+    theta = 0.5 * math.atan2(sxy, half)  # the axis of s1
+    c, sn = math.cos(theta), math.sin(theta)
+    scale = -eps / (rho * rho)
+    r1 = scale * s1 if s1 > 0.0 else 0.0
+    r2 = scale * s2 if s2 > 0.0 else 0.0
+    return r1 * c * c + r2 * sn * sn, r1 * sn * sn + r2 * c * c, (r1 - r2) * c * sn

@@ -1,0 +1,110 @@
+"""Solids with strength: a material table (density, bulk and shear moduli, von Mises'
+yield and Johnson & Cook's hardening) and the elastic-plastic piston.
+
+Piston: a bar of the problem's length, at rest in its own frame, struck by a piston at
+`speed`; set up in the piston's frame, the bar moving at -speed onto the wall at x = 0
+(boundary = "reflective": the wall is the bar's mirror image, the symmetry plane of two
+bars colliding). Uniaxial strain: in 2D and 3D the bar is extruded along periodic
+transverse axes, so that the d-dimensional stress must reproduce the 1D one. Reference:
+the exact two-wave solution (reference.piston). Particles: a line of n at the centres of
+equal cells over the bar, each of mass rho0 dx; the domain beyond the bar's far end is
+empty (the waves never reach it)."""
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+from studies.io.errors import InputError
+from studies.problems.base import Lattice, Problem, extruded, no_auto_domain, number, table
+from sph.kernels import SUPPORT
+
+MATERIAL_KEYS = frozenset({"rho0", "bulk", "shear", "yield", "jc_b", "jc_n"})
+BAR_KEYS = frozenset({"length", "speed"})
+
+
+def material(data):
+    """The checked material table: rho0, bulk (K), shear (G), yield (Y, Johnson & Cook's A),
+    and the optional hardening jc_b (B, default 0) and jc_n (n, default 1)."""
+    table_ = table(data, "material", MATERIAL_KEYS, "rho0, bulk, shear, yield (jc_b, jc_n)")
+    out = {k: number(table_, k, "material.", positive=True) for k in ("rho0", "bulk", "shear", "yield")}
+    out["jc_b"] = number(table_, "jc_b", "material.", nonneg=True) if "jc_b" in table_ else 0.0
+    out["jc_n"] = number(table_, "jc_n", "material.", positive=True) if "jc_n" in table_ else 1.0
+    return out
+
+
+def engine_constants(mat):
+    """The engine's Scene constants of a material."""
+    return {"rho0": mat["rho0"], "c0": math.sqrt(mat["bulk"] / mat["rho0"]), "shear": mat["shear"],
+            "yield_stress": mat["yield"], "jc_b": mat["jc_b"], "jc_n": mat["jc_n"]}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Piston(Problem):
+    material: dict = field(default_factory=dict)
+    bar: dict = field(default_factory=dict)  # length, speed
+
+    kind = "piston"
+    KEYS = frozenset({"material", "bar"})
+    DIMS = (1, 2, 3)
+
+    @classmethod
+    def from_data(cls, data, common):
+        mat = material(data)
+        bar = table(data, "bar", BAR_KEYS, "length, speed")
+        bar = {k: number(bar, k, "bar.", positive=True) for k in BAR_KEYS}
+        if common["boundary"] != "reflective":
+            raise InputError(f"boundary = {common['boundary']!r}: the piston is the wall at x = 0 (reflective)")
+        a, b = common["domain"]
+        if a != 0.0 or b < bar["length"]:
+            raise InputError(f"domain = {[a, b]}: must start at the wall, x = 0, and hold the bar "
+                             f"(length {bar['length']})")
+        return cls(material=mat, bar=bar, **common)
+
+    @property
+    def reference(self):
+        return "piston"
+
+    @property
+    def c0(self):
+        return math.sqrt(self.material["bulk"] / self.material["rho0"])
+
+    @property
+    def solution(self):
+        from reference.piston import piston
+        mat = self.material
+        return piston(mat["rho0"], self.c0, mat["shear"], mat["yield"], self.bar["speed"])
+
+    @property
+    def longitudinal(self):
+        """The elastic wave speed sqrt((K + 4 G / 3) / rho0)."""
+        mat = self.material
+        return math.sqrt((mat["bulk"] + 4.0 * mat["shear"] / 3.0) / mat["rho0"])
+
+    def initial(self, x):
+        x = np.asarray(x, dtype=np.float64)
+        return np.array([np.full_like(x, self.material["rho0"]), np.full_like(x, -self.bar["speed"]),
+                         np.zeros_like(x)])
+
+    def exact(self, x, t):
+        out = self.solution.profile(x, t)
+        out["p"] = self.c0**2 * (out["rho"] - self.material["rho0"])
+        out["e"] = np.zeros_like(out["rho"])
+        return out
+
+    def particle_energy(self, x, e, lattice, method):
+        return np.zeros_like(x)
+
+    def spacing(self, n):
+        return self.bar["length"] / n
+
+    def constants(self):
+        return engine_constants(self.material)
+
+    def lattice(self, method):
+        no_auto_domain(method, "")
+        n = method["n"]
+        dx = self.spacing(n)
+        x = (np.arange(n) + 0.5) * dx
+        line = Lattice(x, np.full(n, dx), np.zeros(n, bool), self.material["rho0"] * dx, n)
+        h = method["h"] or method["eta"] * dx
+        return extruded(line, self.dim, SUPPORT * h)
