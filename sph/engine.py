@@ -197,8 +197,6 @@ def check_terms(terms):
             for term, why in gas_only.items():
                 if term in terms:
                     bad(f"{term} {why}")
-    if "energy" not in terms and "tait-eos" not in terms and "stiff-eos" not in terms:
-        bad("gas dynamics needs 'energy' (a liquid: 'tait-eos', a solid: 'stiff-eos')")
     needs = {"density-diffusion": ("continuity-density", "acts on continuity-density only"),
              "adaptive-h": ("summation-density", "is solved with summation-density"),
              "pressure-energy": ("summation-density", "is built on summation-density"),
@@ -210,6 +208,8 @@ def check_terms(terms):
     for term, (other, why) in needs.items():
         if term in terms and other not in terms:
             bad(f"{term} {why}")
+    if "energy" not in terms and "tait-eos" not in terms and "stiff-eos" not in terms:
+        bad("gas dynamics needs 'energy' (a liquid: 'tait-eos', a solid: 'stiff-eos')")
     if "elastic" in terms and "continuity-density" not in terms:
         bad("elastic needs continuity-density (its stress and density move together, step by step)")
 

@@ -35,6 +35,10 @@ VARIABLES = {
     "status": ("ok; failed or skipped, with what stopped the case; n/a where an axis does not "
                "apply to the solver", ""),
     "message": ("the failure's message, or where an n/a point's result is", ""),
+    # a solid's stress (tension positive) and plastic strain
+    "sigma_xx": ("axial stress -p + S_xx", "Pa"), "sigma_yy": ("stress -p + S_yy", "Pa"),
+    "s_xx": ("deviatoric stress S_xx", "Pa"), "s_yy": ("deviatoric stress S_yy", "Pa"),
+    "s_xy": ("deviatoric stress S_xy", "Pa"), "eps_p": ("equivalent plastic strain", "1"),
 }
 
 

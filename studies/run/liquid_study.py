@@ -3,18 +3,17 @@
 RUNS/<scene>-n<n>-<density>.nc, so an interrupted study resumes where it stopped; then
 one table (liquids.nc, summary.md) and the figures against the references."""
 from pathlib import Path
-import time
 
 import numpy as np
 import xarray as xr
 
-from sph.engine import SimulationError
 from studies import scenes
 from studies.io.atomic import replacing
 from studies.io.errors import InputError
 from studies.io.solution import write_netcdf
 from studies.report import liquid as report
 from studies.run.liquid import run_liquid
+from studies.run.resume import run_cases
 
 # the resolutions of the issue's targets: the dam break's spacing H/40, H/80, H/160 is
 # n = 20, 40, 80 across Koshizuka & Oka's column (half as wide as high) and 40, 80, 160
@@ -37,29 +36,17 @@ def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print):
     out = Path(out)
     runs = out / "runs"
     runs.mkdir(parents=True, exist_ok=True)
-    todo = cases(plan, densities)
-    solutions = {}
-    for k, (name, n, density) in enumerate(todo, start=1):
-        path = runs / f"{name}-n{n}-{density}.nc"
-        label = f"[{k}/{len(todo)}] {name} n = {n}, {density} density"
-        if path.exists():
-            with xr.open_dataset(path, engine="h5netcdf") as ds:
-                solutions[name, n, density] = ds.load()
-            stream(f"{label}: kept from {path}")
-            continue
+    todo = [((name, n, density), runs / f"{name}-n{n}-{density}.nc", f"{name} n = {n}, {density} density")
+            for name, n, density in cases(plan, densities)]
+
+    def run_one(key):
+        name, n, density = key
         problem, method = scenes.method_for(name, {"n": n})
         if density != "continuity":  # diffusion acts on continuity density alone
             method = dict(method, terms=[t for t in method["terms"] if t != "density-diffusion"])
-        method = scenes.with_density(method, density)
-        start = time.perf_counter()
-        try:
-            sol, _ = run_liquid(problem, method, backend=backend)
-        except SimulationError as err:
-            stream(f"{label}: failed ({err})")
-            continue
-        write_netcdf(sol, path)
-        solutions[name, n, density] = sol
-        stream(f"{label}: {sol.attrs['steps']} steps, {time.perf_counter() - start:.0f} s")
+        return run_liquid(problem, scenes.with_density(method, density), backend=backend)[0]
+
+    solutions = run_cases(todo, stream, run_one)
     table = summarize(solutions)
     write_netcdf(table, out / "liquids.nc")
     with replacing(out / "summary.md") as tmp:

@@ -2,6 +2,7 @@
 import numpy as np
 
 from sph import engine
+from sph.state import XX, XY, YY
 from studies import scenes
 from studies.io.solution import make_solution
 
@@ -28,6 +29,15 @@ def drifts(scene, state):
     return {f"{k}_drift": (after[k] - before[k]) / scale[k] for k in kept}
 
 
+def solid_fields(state, p, dim, keep):
+    """sigma_xx = -p + S_xx, the deviatoric S_ab of the scene's axes, and eps_p."""
+    S = state["S"]
+    out = {"sigma_xx": -p + S[XX][keep], "s_xx": S[XX][keep], "eps_p": state["eps_p"][keep]}
+    if dim > 1:
+        out.update(sigma_yy=-p + S[YY][keep], s_yy=S[YY][keep], s_xy=S[XY][keep])
+    return out
+
+
 def to_solution(result, problem, method, scene):
     st = result["state"]
     fluid = st["kind"] == 0
@@ -38,6 +48,8 @@ def to_solution(result, problem, method, scene):
     for k, axis in enumerate("yz"[:scene.dim - 1], start=1):  # 2D and 3D: the other axes too
         fields[axis] = st["pos"][k][fluid]
         fields[f"v{axis}"] = st["vel"][k][fluid]
+    if "elastic" in scene.terms:  # a solid: its stress (tension positive) and plastic strain
+        fields.update(solid_fields(st, p, scene.dim, fluid))
     return make_solution(st["pos"][0][fluid], fields, t=result["t"], solver="sph", method=scenes.effective(method),
                          wall_s=result["wall_s"], steps=result["steps"], problem=problem.name,
                          backend=result["backend"], device=result["device"], loop=result["loop"],

@@ -32,6 +32,7 @@ CASES = {
     "sod-tiny": ("sod", {"n": 80}, "summation", 3),
     "plane-2d": (None, {}, "summation", 3),
     "dam-break-liquid": ("dam-break-2d", {"n": 6}, "continuity", 3),
+    "solid-2d": (None, {}, "continuity", 3),
 }
 
 # cases whose particles are put out of cell order after init, so that the first step's
@@ -42,7 +43,8 @@ SHUFFLED = ("walls-summation", "sod-tiny")
 GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
          "walls-summation": GRID + ("cuda-grid-stamped",), "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
-         "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID}
+         "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID,
+         "solid-2d": GRID}
 
 
 def _plane_2d():
@@ -58,6 +60,25 @@ def _plane_2d():
                         terms=("summation-density", "momentum", "energy", "monaghan-viscosity"))
 
 
+def _solid_2d():
+    """A small elastic-plastic block in a walled 2D box: random velocities strain it past
+    yield (von Mises, hardening), its stretched parts get artificial stress, and the
+    walls' images carry its stress tensor reflected."""
+    rng = np.random.default_rng(11)
+    side, count = 10, 100
+    dx = 1.0 / side
+    axis = (np.arange(side) + 0.5) * dx
+    pos = np.array([g.ravel() for g in np.meshgrid(axis, axis, indexing="ij")]) + rng.uniform(-0.05, 0.05, (2, count)) * dx
+    return engine.Scene(pos=pos, vel=rng.normal(0.0, 0.05, (2, count)), rho=rng.uniform(0.98, 1.02, count),
+                        e=np.zeros(count), m=np.full(count, dx * dx), h=np.full(count, 1.3 * dx), gamma=7.0, t_end=1.0,
+                        domain=(0.0, 1.0), boundary="walls", box=((0.0, 1.0),), transverse=("walls",),
+                        terms=("continuity-density", "momentum", "stiff-eos", "elastic", "von-mises",
+                               "artificial-stress", "monaghan-viscosity"),
+                        rho0=1.0, c0=1.0, shear=0.5, yield_stress=1e-3, jc_b=0.01, jc_n=0.5, dp=dx)
+
+
+# the compared fields: a solid's stress and plastic strain too (none in other scenes)
+FIELDS = ("pos", "vel", "rho", "e", "p", "S", "eps_p")
 GRID_ARRAYS = ("cell_start", "cell_count", "grid_f", "grid_i", "ctl", "fail", "par")
 
 
@@ -85,7 +106,7 @@ class _NoCooperativeLaunch:
 def compare(name):
     problem_name, over, density, steps = CASES[name]
     if problem_name is None:
-        scene = _plane_2d()
+        scene = _solid_2d() if name == "solid-2d" else _plane_2d()
     else:
         problem, method = scenes.method_for(problem_name, over)
         scene = scenes.build(problem, scenes.with_density(method, density))
@@ -121,17 +142,20 @@ def compare(name):
         out[key] = engine._sorted(be.fetch(engine.OUTPUT))
         out[key]["steps"] = int(be.control()[0][5])
     def rel(a, b):  # in float64, where 1e-300 does not underflow
+        if a.size == 0:  # a scene without strength carries no stress tensor
+            return 0.0
         a, b = a.astype(np.float64), b.astype(np.float64)
         return float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)))
 
     def scaled(a, b):  # relative to the field's largest value: v is ~1e-17 in still gas
+        if a.size == 0:
+            return 0.0
         a, b = a.astype(np.float64), b.astype(np.float64)
         return float(np.max(np.abs(a - b)) / (np.max(np.abs(a)) or 1.0))
 
-    diff = {path: {k: rel(out["cpu"][k], out[path][k]) for k in ("pos", "vel", "rho", "e", "p")}
-            for path in PATHS[name]}
+    diff = {path: {k: rel(out["cpu"][k], out[path][k]) for k in FIELDS} for path in PATHS[name]}
     for path in PATHS[name]:
-        diff[path]["scaled"] = {k: scaled(out["cpu"][k], out[path][k]) for k in ("pos", "vel", "rho", "e", "p")}
+        diff[path]["scaled"] = {k: scaled(out["cpu"][k], out[path][k]) for k in FIELDS}
     diff["steps"] = {k: out[k]["steps"] for k in ("cpu",) + PATHS[name]}
     diff["n"] = scene.n
     if "cuda-fallback" in PATHS[name]:

@@ -10,7 +10,7 @@ import background
 # started by conftest when collection ends: two processes, about equal, so that the
 # simulator's share of the suite runs on both cores once the rest is done
 SIM_SCRIPTS = ("sim_compare.py walls-summation sod-every-term plane-2d dam-break-liquid",
-               "sim_compare.py sod-summation wave-continuity-periodic sod-float32 sod-tiny")
+               "sim_compare.py sod-summation wave-continuity-periodic sod-float32 sod-tiny solid-2d")
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +23,8 @@ def differences():
 
 CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
          ("sod-tiny", "cuda-fallback")] + [
-    (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term", "plane-2d", "dam-break-liquid")
+    (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term", "plane-2d", "dam-break-liquid",
+                                                                                      "solid-2d")
     for p in ("cuda-phases", "cuda-grid")] + [("walls-summation", "cuda-grid-stamped")]
 
 
@@ -35,12 +36,12 @@ def test_cpu_and_simulated_cuda_agree(differences, case, path):
         # a team of threads sums each particle's pairs in another order than the CPU's one
         # thread: round-off differences, element-wise where the field is far from zero,
         # against the field's largest value where it is not (v in still gas)
-        for field in ("pos", "vel", "rho", "e", "p"):
+        for field in ("pos", "vel", "rho", "e", "p", "S", "eps_p"):
             assert diff[path]["scaled"][field] <= 1e-12, (case, path, field, diff[path]["scaled"][field])
         for field in ("rho", "e", "p"):
             assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])
         return
-    for field in ("pos", "vel", "rho", "e", "p"):
+    for field in ("pos", "vel", "rho", "e", "p", "S", "eps_p"):
         assert diff[path][field] <= 1e-12, (case, path, field, diff[path][field])
 
 

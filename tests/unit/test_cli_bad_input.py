@@ -56,6 +56,7 @@ CASES = [
     (["run", "hydrostatic-2d", "--set", "terms=continuity-density,momentum,tait-eos,energy"],
      "energy acts on the energy"),
     (["liquids", "--out", "x", "--n", "1"], "--n = [1]: every count must be >= 2"),
+    (["solids", "--out", "x", "--n", "1"], "--n = [1]: every count must be >= 2"),
 ]
 
 

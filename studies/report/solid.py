@@ -1,0 +1,139 @@
+"""What a solid's run is judged by: the piston's wave speeds, plateau stresses and L1 of the
+stress profile against the exact two-wave solution, and the figures.
+
+Wave positions are where the axial stress, averaged in bins of one initial spacing along
+x (2D and 3D: across the periodic rows), first reaches the middle of a jump coming from
+the undisturbed bar; a speed is the change of position between the run's mid-time frame
+and its end over the time between them, so the start-up transient and the wave's width
+cancel as long as the wave is steady."""
+import numpy as np
+
+SPEED_TARGET = 0.01     # issue 37: precursor and plastic wave speeds within 1%
+PLATEAU_TARGET = 0.02   # issue 37: the plateau stresses within 2%
+
+
+def binned(x, q, dx):
+    """(centres, means) of q in bins of width dx along x, the empty ones left out."""
+    k = np.floor(np.asarray(x) / dx).astype(np.int64)
+    k -= k.min()
+    count = np.bincount(k)
+    total = np.bincount(k, weights=q)
+    full = count > 0
+    return (np.nonzero(full)[0] + 0.5) * dx + np.floor(np.min(x) / dx) * dx, total[full] / count[full]
+
+
+def crossing(x, q, level):
+    """The largest x at which the profile q(x) (x increasing) is at or below `level`,
+    interpolated linearly to where it meets it."""
+    below = np.nonzero(q <= level)[0]
+    if below.size == 0 or below[-1] + 1 >= x.size:
+        return np.nan
+    k = below[-1]
+    return float(x[k] + (x[k + 1] - x[k]) * (level - q[k]) / (q[k + 1] - q[k]))
+
+
+def wave_positions(x, sigma, dx, exact):
+    """(precursor, plastic wave) positions of an axial stress profile: the midpoints of
+    the jumps 0 -> sigma_1 and sigma_1 -> sigma_2 of the exact solution `exact`."""
+    xc, mean = binned(x, sigma, dx)
+    s0, s1, s2 = exact.sigma
+    return crossing(xc, mean, 0.5 * (s0 + s1)), crossing(xc, mean, 0.5 * (s1 + s2))
+
+
+def piston_measures(sol, problem):
+    """The piston's errors: the waves' speeds and the plateaus' stresses relative to the
+    exact ones, and L1(sigma_xx) over the bar relative to |sigma_2|."""
+    exact = problem.solution
+    dx = float(sol.attrs["dx"])
+    x, sigma = sol["x"].values, sol["sigma_xx"].values
+    t, t_mid = float(sol.attrs["t"]), float(sol.attrs["t_mid"])
+    xe, xp = wave_positions(x, sigma, dx, exact)
+    up = problem.bar["speed"]
+    u1 = (xe - float(sol.attrs["x_precursor_mid"])) / (t - t_mid) + up
+    u2 = (xp - float(sol.attrs["x_plastic_mid"])) / (t - t_mid) + up
+    xc, mean = binned(x, sigma, dx)
+    plastic = (xc > 0.2 * xp) & (xc < 0.8 * xp)
+    between = (xc > xp + 0.3 * (xe - xp)) & (xc < xp + 0.7 * (xe - xp))
+    s1, s2 = float(np.median(mean[between])), float(np.median(mean[plastic]))
+    ref = problem.exact(x, t)["sigma_xx"]
+    vol = (sol["m"] / sol["rho"]).values
+    l1 = float(np.sum(np.abs(sigma - ref) * vol) / np.sum(vol)) / abs(exact.sigma[2])
+    return {"U1": u1, "U2": u2, "U1_error": u1 / exact.U1 - 1.0, "U2_error": u2 / exact.U2 - 1.0,
+            "sigma1": s1, "sigma2": s2, "sigma1_error": s1 / exact.sigma[1] - 1.0,
+            "sigma2_error": s2 / exact.sigma[2] - 1.0, "L1_sigma": l1, "x_precursor": xe, "x_plastic": xp}
+
+
+def piston_figure(solutions, problem, path):
+    """The axial and deviatoric stress of runs at several resolutions against the exact
+    profile (binned across rows in 2D and 3D), with a close view of the precursor."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from studies.io.atomic import replacing
+
+    exact = problem.solution
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
+    t = None
+    for label, sol in solutions.items():
+        dx = float(sol.attrs["dx"])
+        t = float(sol.attrs["t"])
+        x, mean = binned(sol["x"].values, sol["sigma_xx"].values, dx)
+        _, dev = binned(sol["x"].values, sol["s_xx"].values, dx)
+        for ax in axes[:2]:
+            ax.plot(x * 1e3, mean / 1e9, lw=1.2, label=label)
+        axes[2].plot(x * 1e3, dev / 1e9, lw=1.2, label=label)
+    xs = np.linspace(0.0, problem.bar["length"], 4001)
+    ref = problem.exact(xs, t)
+    for ax in axes[:2]:
+        ax.plot(xs * 1e3, ref["sigma_xx"] / 1e9, "k--", lw=1.0, label="exact")
+        ax.set_ylabel("axial stress sigma_xx (GPa)")
+    axes[2].plot(xs * 1e3, ref["s_xx"] / 1e9, "k--", lw=1.0, label="exact")
+    axes[2].set_ylabel("deviatoric stress S_xx (GPa)")
+    xp, xe = (exact.U2 - exact.up) * t, (exact.U1 - exact.up) * t
+    axes[1].set_xlim((xp - 0.3 * (xe - xp)) * 1e3, (xe + 0.6 * (xe - xp)) * 1e3)
+    axes[1].set_ylim(1.4 * exact.sigma[1] / 1e9, -0.15 * exact.sigma[1] / 1e9)
+    axes[1].set_title("the elastic precursor, closer")
+    for ax in axes:
+        ax.set_xlabel("x (mm)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{problem.name} at t = {t * 1e6:.2f} us: {problem.bar['speed']:g} m/s piston, "
+                 f"HEL {-exact.sigma[1] / 1e9:.3f} GPa, plateau {-exact.sigma[2] / 1e9:.3f} GPa")
+    fig.tight_layout()
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+
+def convergence_figure(table, path):
+    """The piston's errors against particles per bar length (the speeds' and plateaus' with
+    their targets) and L1(sigma) against the time loop's wall time."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from studies.io.atomic import replacing
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.4))
+    for scene in sorted(set(table["scene"].values)):
+        rows = table.where(table["scene"] == scene, drop=True)
+        n = rows["n"].values
+        for metric, marker in (("U1_error", "o"), ("U2_error", "s"), ("sigma1_error", "^"), ("sigma2_error", "v")):
+            axes[0].loglog(n, np.maximum(np.abs(rows[metric].values), 1e-6), marker=marker, lw=1,
+                           label=f"{scene}: {metric.replace('_error', '')}")
+        axes[1].loglog(rows["wall_s"].values, rows["L1_sigma"].values, "o-", label=scene)
+    for target, style in ((SPEED_TARGET, ":"), (PLATEAU_TARGET, "--")):
+        axes[0].axhline(target, color="grey", ls=style, lw=1)
+    axes[0].set_xlabel("particles along the bar, n")
+    axes[0].set_ylabel("|relative error| (dotted: 1%, dashed: 2%)")
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[1].set_xlabel("time loop wall time (s)")
+    axes[1].set_ylabel("L1(sigma_xx) / |sigma_2|")
+    axes[1].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle("elastic-plastic piston: U1, U2 the precursor's and plastic wave's speeds; sigma1, sigma2 their "
+                 "plateaus")
+    fig.tight_layout()
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)

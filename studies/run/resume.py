@@ -1,0 +1,32 @@
+"""A study's cases run one after another, each Solution kept in its own file as it
+finishes, so that an interrupted study resumes where it stopped."""
+import time
+
+import xarray as xr
+
+from sph.engine import SimulationError
+from studies.io.solution import write_netcdf
+
+
+def run_cases(todo, stream, run_one):
+    """{key: Solution} of the cases `todo`, a list of (key, path, label): read from path
+    where an earlier run left it, else `run_one(key)` (a Solution) written there; a
+    case whose run fails is reported and left out."""
+    solutions = {}
+    for k, (key, path, label) in enumerate(todo, start=1):
+        label = f"[{k}/{len(todo)}] {label}"
+        if path.exists():
+            with xr.open_dataset(path, engine="h5netcdf") as ds:
+                solutions[key] = ds.load()
+            stream(f"{label}: kept from {path}")
+            continue
+        start = time.perf_counter()
+        try:
+            sol = run_one(key)
+        except SimulationError as err:
+            stream(f"{label}: failed ({err})")
+            continue
+        write_netcdf(sol, path)
+        solutions[key] = sol
+        stream(f"{label}: {sol.attrs['steps']} steps, {time.perf_counter() - start:.0f} s")
+    return solutions

@@ -1,0 +1,137 @@
+"""A solid's formulas against hand-computed cases: the Jaumann stress rate, von Mises'
+return with Johnson & Cook's hardening, Monaghan's artificial stress, and the tensile
+instability it removes from a stretched lattice."""
+import math
+
+import numpy as np
+import pytest
+
+from sph import engine, strength
+from sph.engine import Scene, SceneError
+
+G = 2.0
+
+
+def rate(grad, s=(0.0,) * 6):
+    return np.array(strength.stress_rate(tuple(float(g) for g in np.ravel(grad)), s, G))
+
+
+def test_uniaxial_compression_rate():
+    """dv_x/dx = -r: eps' = diag(-2r/3, r/3, r/3), dS = 2 G eps' (Hooke)."""
+    r = 0.3
+    grad = np.zeros((3, 3))
+    grad[0, 0] = -r
+    assert rate(grad) == pytest.approx([-4 * G * r / 3, 2 * G * r / 3, 2 * G * r / 3, 0, 0, 0], abs=1e-15)
+
+
+def test_simple_shear_rate_with_spin():
+    """v_x = k y: eps_xy = k / 2 and Omega_xy = k / 2; from S = diag(s, -s, 0) the Jaumann
+    terms give (Omega S - S Omega)_xy = Omega_xy (S_yy - S_xx) = -k s and _xx = 0."""
+    k, s = 0.4, 1.5
+    grad = np.zeros((3, 3))
+    grad[0, 1] = k
+    out = rate(grad, (s, -s, 0.0, 0.0, 0.0, 0.0))
+    assert out == pytest.approx([0.0, 0.0, 0.0, G * k - k * s, 0.0, 0.0], abs=1e-15)
+
+
+def test_rigid_rotation_turns_the_stress():
+    """v = omega x r (no strain): integrated, S turns with the body, R(theta) S R^T, and
+    its invariants stay."""
+    omega, t, steps = 1.0, 0.5, 20000
+    grad = np.zeros((3, 3))
+    grad[0, 1], grad[1, 0] = -omega, omega
+    s = np.array([1.0, -0.4, -0.6, 0.3, 0.0, 0.0])
+    dt = t / steps
+    for _ in range(steps):  # midpoint rule: second order
+        half = s + 0.5 * dt * rate(grad, tuple(s))
+        s = s + dt * rate(grad, tuple(half))
+    c, sn = math.cos(omega * t), math.sin(omega * t)
+    rot = np.array([[c, -sn], [sn, c]])
+    s0 = np.array([[1.0, 0.3], [0.3, -0.4]])
+    want = rot @ s0 @ rot.T
+    assert [s[0], s[1], s[3]] == pytest.approx([want[0, 0], want[1, 1], want[0, 1]], abs=1e-8)
+    assert s[2] == pytest.approx(-0.6, abs=1e-12)
+    assert strength.von_mises(tuple(s)) == pytest.approx(strength.von_mises((1.0, -0.4, -0.6, 0.3, 0.0, 0.0)),
+                                                         rel=1e-8)
+
+
+def test_radial_return_by_hand():
+    """S = (3, -1.5, -1.5): sqrt(3 J2) = sqrt(1.5 (9 + 2.25 + 2.25)) = 4.5; onto Y = 3 by
+    the factor 2/3, adding (4.5 - 3) / (3 G) of plastic strain; inside it, nothing."""
+    s = (3.0, -1.5, -1.5, 0.0, 0.0, 0.0)
+    assert strength.von_mises(s) == pytest.approx(4.5, rel=1e-15)
+    factor, deps = strength.radial_return(s, 3.0, G)
+    assert factor == pytest.approx(2.0 / 3.0, rel=1e-15)
+    assert deps == pytest.approx(1.5 / (3.0 * G), rel=1e-15)
+    assert strength.radial_return(s, 5.0, G) == (1.0, 0.0)
+
+
+def test_johnson_cook_hardening():
+    """Y = A + B eps_p^n: copper's A = 90 MPa, B = 292 MPa, n = 0.31 (Johnson & Cook 1983)
+    at eps_p = 0.5: 90 + 292 * 0.5^0.31 = 90 + 292 * 0.80664 = 325.54 MPa; B = 0, or no plastic strain: A."""
+    assert strength.yield_stress(0.5, 90e6, 292e6, 0.31) == pytest.approx(90e6 + 292e6 * 0.5**0.31, rel=1e-14)
+    assert strength.yield_stress(0.5, 90e6, 292e6, 0.31) / 1e6 == pytest.approx(325.54, abs=0.01)
+    assert strength.yield_stress(0.0, 90e6, 292e6, 0.31) == 90e6
+    assert strength.yield_stress(0.5, 90e6, 0.0, 0.31) == 90e6
+
+
+def test_artificial_stress_principal_axes():
+    """Uniaxial tension s along x: R_xx = -eps s / rho^2 alone; the same tension along
+    the diagonal: R = R_1 n n^T, all three components R_1 / 2; compression: none."""
+    eps, s, rho = 0.3, 2.0, 1.25
+    r1 = -eps * s / rho**2
+    assert strength.artificial_stress(s, 0.0, 0.0, rho, eps) == pytest.approx((r1, 0.0, 0.0), abs=1e-15)
+    assert strength.artificial_stress(s / 2, s / 2, s / 2, rho, eps) == pytest.approx((r1 / 2, r1 / 2, r1 / 2),
+                                                                                       abs=1e-15)
+    assert strength.artificial_stress(-s, -s / 2, 0.1, rho, eps) == (0.0, 0.0, 0.0)
+
+
+def _stretched(eps, n=16, eta=1.3):
+    """A periodic 2D lattice at 0.9 rho0, in uniform tension, from positions nudged by
+    up to 1% of a spacing; the smallest pair distance (spacings) after 40 dx / c0. With
+    eps = 0 the artificial stress is zero, the plain scheme (one compiled set for both)."""
+    dx = 1.0 / n
+    axis = (np.arange(n) + 0.5) * dx
+    pos = np.array([g.ravel() for g in np.meshgrid(axis, axis, indexing="ij")])
+    pos += np.random.default_rng(1).uniform(-0.01, 0.01, pos.shape) * dx
+    count = pos.shape[1]
+    rho = np.full(count, 0.9)
+    terms = ("continuity-density", "momentum", "stiff-eos", "elastic", "monaghan-viscosity", "artificial-stress")
+    scene = Scene(pos=pos, vel=np.zeros((2, count)), rho=rho, e=np.zeros(count), m=rho * dx * dx,
+                  h=np.full(count, eta * dx), gamma=7.0, t_end=40.0 * dx, domain=(0.0, 1.0), boundary="periodic",
+                  box=((0.0, 1.0),), transverse=("periodic",), terms=terms, rho0=1.0, c0=1.0, shear=0.5, dp=dx,
+                  stress_eps=eps)
+    out = engine.run(scene, backend="cpu")["state"]["pos"]
+    d = out[:, :, None] - out[:, None, :]
+    d -= np.round(d)
+    return float((np.sqrt((d**2).sum(0)) + 9.0 * np.eye(count)).min() / dx)
+
+
+def test_artificial_stress_removes_the_tensile_instability():
+    """Without it the stretched lattice clumps (measured: pairs at 0.40 dx), with
+    Monaghan's eps = 0.3, n = 4 it stays a lattice (0.97 dx); the bounds are halfway."""
+    assert _stretched(0.0) < 0.7
+    assert _stretched(0.3) > 0.9
+
+
+@pytest.mark.parametrize("terms, why", [
+    (("continuity-density", "momentum", "elastic"), "elastic is a solid's deviatoric stress"),
+    (("continuity-density", "momentum", "stiff-eos", "von-mises"), "von-mises limits"),
+    (("summation-density", "momentum", "stiff-eos", "elastic"), "elastic needs continuity-density"),
+    (("continuity-density", "momentum", "stiff-eos", "tait-eos"), "one equation of state"),
+    (("continuity-density", "momentum", "stiff-eos", "energy"), "a solid's pressure"),
+])
+def test_solid_terms_refused(terms, why):
+    with pytest.raises(SceneError, match=why):
+        engine.check_terms(terms)
+
+
+def test_solid_parameters_refused():
+    pos = np.linspace(0.05, 0.95, 10)[None]
+    kw = dict(pos=pos, vel=np.zeros_like(pos), rho=np.ones(10), e=np.zeros(10), m=np.full(10, 0.1),
+              h=np.full(10, 0.15), gamma=7.0, t_end=1.0, domain=(0.0, 1.0),
+              terms=("continuity-density", "momentum", "stiff-eos", "elastic", "von-mises"), shear=1.0)
+    with pytest.raises(SceneError, match=r"yield_stress = 0\.0: must be > 0 with von-mises"):
+        Scene(**kw).validate()
+    with pytest.raises(SceneError, match=r"shear = 0\.0: must be > 0 with elastic"):
+        Scene(**dict(kw, shear=0.0, yield_stress=1.0)).validate()

@@ -1,0 +1,77 @@
+"""The elastic-plastic piston against its exact two-wave solution (reference.piston), in
+1D and in a laterally periodic 2D box. Tolerances: issue 37's targets (wave speeds within
+1%, plateau stresses within 2%) at the resolutions reports/solids shows meeting them, and
+the L1 error of the stress profile falling with resolution."""
+import math
+
+import pytest
+
+from reference.piston import piston
+from studies import problems, scenes
+from studies.report.solid import PLATEAU_TARGET, SPEED_TARGET, piston_measures
+from studies.run.solid import run_piston
+
+
+def measures(name, n):
+    problem, method = scenes.method_for(name, {"n": n})
+    sol, _ = run_piston(problem, method, backend="cpu")
+    return piston_measures(sol, problem)
+
+
+@pytest.fixture(scope="module")
+def one_d():
+    return {n: measures("piston-1d", n) for n in (200, 800)}
+
+
+def test_exact_solution_conserves_across_both_waves():
+    """Mass and momentum balance across each jump of the exact solution, and the plastic
+    plateau's deviatoric stress is von Mises' -2Y/3."""
+    rho0, c0, shear, y, up = 2790.0, 5330.0, 2.86e10, 2.6e8, 100.0
+    s = piston(rho0, c0, shear, y, up)
+    (r0, r1, r2), (u0, u1, u2), (p0, p1, p2) = s.rho, s.u, s.sigma
+    assert r0 * s.U1 == pytest.approx(r1 * (s.U1 - u1), rel=1e-12)
+    assert r0 * s.U1 * u1 == pytest.approx(-p1, rel=1e-12)
+    assert r1 * (s.U2 - u1) == pytest.approx(r2 * (s.U2 - u2), rel=1e-12)
+    assert r1 * (s.U2 - u1) * (u2 - u1) == pytest.approx(p1 - p2, rel=1e-12)
+    assert s.s_xx[2] == -2.0 * y / 3.0
+    assert r1 == pytest.approx(rho0 * math.exp(y / (2.0 * shear)), rel=1e-15)
+    with pytest.raises(ValueError, match="stays elastic"):
+        piston(rho0, c0, shear, y, 0.5 * u1)
+
+
+def test_piston_1d_meets_the_targets_at_800(one_d):
+    e = one_d[800]
+    assert abs(e["U1_error"]) < SPEED_TARGET, e
+    assert abs(e["U2_error"]) < SPEED_TARGET, e
+    assert abs(e["sigma1_error"]) < PLATEAU_TARGET, e
+    assert abs(e["sigma2_error"]) < PLATEAU_TARGET, e
+
+
+def test_piston_1d_stress_error_falls_with_resolution(one_d):
+    # measured: L1(sigma) / |sigma_2| 4.2e-2 at 200, 2.1e-2 at 800
+    assert one_d[800]["L1_sigma"] < 0.7 * one_d[200]["L1_sigma"]
+    assert abs(one_d[800]["sigma1_error"]) < abs(one_d[200]["sigma1_error"])
+
+
+def test_piston_2d_reproduces_the_1d_answer():
+    """The laterally periodic box at n = 400: the waves' speeds and the plastic plateau
+    within the targets; the HEL plateau (3.7% off in 1D at this n, still converging) within
+    half a point of the 1D run's error at the same n."""
+    e2, e1 = measures("piston-2d", 400), measures("piston-1d", 400)
+    assert abs(e2["U1_error"]) < SPEED_TARGET, e2
+    assert abs(e2["U2_error"]) < SPEED_TARGET, e2
+    assert abs(e2["sigma2_error"]) < PLATEAU_TARGET, e2
+    assert abs(e2["sigma1_error"] - e1["sigma1_error"]) < 0.005, (e1, e2)
+
+
+def test_piston_problem_refuses_bad_input():
+    data = dict(kind="piston", gamma=7.0, domain=[0.0, 0.03], window=[0.0, 0.01], boundary="reflective",
+                t_end=1e-6, material={"rho0": 2790.0, "bulk": 7.9e10, "shear": 2.86e10, "yield": 2.6e8},
+                bar={"length": 0.01, "speed": 100.0})
+    problems.parse(data)
+    with pytest.raises(problems.InputError, match=r"material\.shear = -1\.0: must be > 0"):
+        problems.parse(dict(data, material=dict(data["material"], shear=-1.0)))
+    with pytest.raises(problems.InputError, match="reflective"):
+        problems.parse(dict(data, boundary="periodic"))
+    with pytest.raises(problems.InputError, match=r"bar\.speed: missing"):
+        problems.parse(dict(data, bar={"length": 0.01}))
