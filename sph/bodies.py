@@ -21,7 +21,7 @@ from sph.boundaries import BOUNDARY_MODES, make_boundary, wrap_mask
 from sph.neighbours import make_search
 from sph.pairs import (ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, JC_B, JC_N, SHEAR, STRESS_EPS, SWITCH_SIGMA,
                        YIELD, make_eos, make_pairs)
-from sph.state import (DONE, DT, DT_FAIL, DT_FLOOR, DT_MIN, FROZEN, NO_FAIL, STEPS, TENSOR, T as TIME, T_END, XX,
+from sph.state import (DONE, DT, DT_FAIL, DT_FLOOR, DT_MIN, FROZEN, HELD, NO_FAIL, STEPS, TENSOR, T as TIME, T_END, XX,
                        XY, YY)
 
 # adaptive h: Newton iterations at most, and the relative change in h that ends them
@@ -49,6 +49,7 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     elastic = "elastic" in terms
     plastic = "von-mises" in terms
     art = "artificial-stress" in terms
+    corrected = "kernel-correction" in terms
     eos = make_eos(terms)
     modes = tuple(BOUNDARY_MODES[b] for b in boundaries)
     search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
@@ -138,12 +139,45 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                 solve_alone(i, True, 0, 0, 0, s)
 
     @numba.njit(inline="always")
-    def stress_store(i, grad, s):
-        """A solid's dS/dt from its velocity gradient's sums, -(1 / rho_i) sum_j m_j
-        (v_i - v_j)_a dW/dx_b."""
-        k = -1.0 / s.rho[i]
-        g = (grad[0] * k, grad[1] * k, grad[2] * k, grad[3] * k, grad[4] * k, grad[5] * k, grad[6] * k,
-             grad[7] * k, grad[8] * k)
+    def velocity_gradient(i, grad, moment, s):
+        """dv_a/dx_b (index 3 a + b) from the pair sums: -(1 / rho_i) sum_j m_j
+        (v_i - v_j)_a dW/dx_b, or with kernel-correction the sums over V_j times the
+        inverse moment matrix (Bonet & Lok 1999; Randles & Libersky 1996), exact for a
+        linear velocity also where the kernel is cut off (a free surface). The two minus
+        signs, of v_j - v_i and of x_j - x_i, cancel. A moment matrix too far from
+        the identity to invert safely (a particle nearly alone) keeps the plain sums."""
+        if corrected:
+            xx, yy, zz, xy, xz, yz = moment
+            if dim == 1:
+                det = xx
+            elif dim == 2:
+                det = xx * yy - xy * xy
+            else:
+                det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz)
+            if abs(det) > 0.05:
+                if dim == 1:
+                    return (grad[0] / xx, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                if dim == 2:
+                    ixx, iyy, ixy = yy / det, xx / det, -xy / det
+                    return (grad[0] * ixx + grad[1] * ixy, grad[0] * ixy + grad[1] * iyy, 0.0,
+                            grad[3] * ixx + grad[4] * ixy, grad[3] * ixy + grad[4] * iyy, 0.0, 0.0, 0.0, 0.0)
+                ixx, iyy, izz = (yy * zz - yz * yz) / det, (xx * zz - xz * xz) / det, (xx * yy - xy * xy) / det
+                ixy, ixz, iyz = (xz * yz - xy * zz) / det, (xy * yz - xz * yy) / det, (xy * xz - xx * yz) / det
+                g = grad
+                return (g[0] * ixx + g[1] * ixy + g[2] * ixz, g[0] * ixy + g[1] * iyy + g[2] * iyz,
+                        g[0] * ixz + g[1] * iyz + g[2] * izz, g[3] * ixx + g[4] * ixy + g[5] * ixz,
+                        g[3] * ixy + g[4] * iyy + g[5] * iyz, g[3] * ixz + g[4] * iyz + g[5] * izz,
+                        g[6] * ixx + g[7] * ixy + g[8] * ixz, g[6] * ixy + g[7] * iyy + g[8] * iyz,
+                        g[6] * ixz + g[7] * iyz + g[8] * izz)
+            k = -1.0
+        else:
+            k = -1.0 / s.rho[i]
+        return (grad[0] * k, grad[1] * k, grad[2] * k, grad[3] * k, grad[4] * k, grad[5] * k, grad[6] * k,
+                grad[7] * k, grad[8] * k)
+
+    @numba.njit(inline="always")
+    def stress_store(i, g, s):
+        """A solid's dS/dt from its velocity gradient g."""
         rate = strength.stress_rate(g, (s.S[0, i], s.S[1, i], s.S[2, i], s.S[3, i], s.S[4, i], s.S[5, i]),
                                     s.par[SHEAR])
         for c in range(TENSOR):
@@ -169,12 +203,15 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             s.R[XX, i], s.R[YY, i], s.R[XY, i] = rxx, ryy, rxy
 
     @numba.njit(inline="always")
-    def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, s):
+    def force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, moment, s):
         """Particle i's rates (gravity pulls along the last axis; a solid's stress rate)
         and step limit from its pair sums."""
         par = s.par
         if elastic:
-            stress_store(i, grad, s)
+            g = velocity_gradient(i, grad, moment, s)
+            stress_store(i, g, s)
+            if corrected:  # the plain continuity sum is short where the kernel is cut off
+                divi = -s.rho[i] * (g[0] + g[4] + g[8])
         if gravity:
             if dim == 2:
                 a1 -= par[G]
@@ -219,15 +256,17 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
         for k in range(lo, hi):
             i = numba.uint64(k)
             if s.kind[i] != FROZEN:
-                a0, a1, a2, dei, drhoi, divi, vsig, grad = force_sums(i, 0, 1, s)
-                force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, s)
+                a0, a1, a2, dei, drhoi, divi, vsig, grad, moment = force_sums(i, 0, 1, s)
+                force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, moment, s)
 
     @body
     def advance(lo, hi, s):
         """First half of kick-drift-kick: drift with the half-kicked velocity and predict
         v, e (and rho) at the end of the step; keep the old rates for the correction.
         Frozen particles keep their state and drift with their own velocity, so a buffer
-        end carries the undisturbed inflow or outflow along with the fluid."""
+        end carries the undisturbed inflow or outflow along with the fluid; held ones (a
+        solid's clamp) keep their place and velocity, their density and stress moving
+        with the rates their neighbours give them."""
         if s.ctl[DONE] != 0.0:
             return
         dt = s.ctl[DT]
@@ -239,12 +278,13 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                     pos[d, i] += vel[d, i] * dt
                 after_drift(i, s)
                 continue
-            for d in range(dim):
-                a = s.acc[d, i]
-                pos[d, i] += (vel[d, i] + 0.5 * dt * a) * dt
-                vel[d, i] += a * dt
-                s.acc_old[d, i] = a
-            after_drift(i, s)
+            if s.kind[i] != HELD:
+                for d in range(dim):
+                    a = s.acc[d, i]
+                    pos[d, i] += (vel[d, i] + 0.5 * dt * a) * dt
+                    vel[d, i] += a * dt
+                    s.acc_old[d, i] = a
+                after_drift(i, s)
             if energy:
                 e[i] += s.de[i] * dt
                 s.de_old[i] = s.de[i]
@@ -277,7 +317,8 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                 continue
             code = 0
             for d in range(dim):
-                vel[d, i] += (s.acc[d, i] - s.acc_old[d, i]) * half
+                if s.kind[i] != HELD:
+                    vel[d, i] += (s.acc[d, i] - s.acc_old[d, i]) * half
                 if not math.isfinite(vel[d, i]):
                     code = 4
                 if not math.isfinite(pos[d, i]):
@@ -339,6 +380,6 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             "cell_of": cell_of, "keys": keys, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": "density-diffusion" in terms,
-            "elastic": elastic,
+            "elastic": elastic, "corrected": corrected,
             "divergence": continuity or switch, "density_sums": density_sums,
             "make_density_solver": make_density_solver, "force_sums": force_sums, "force_store": force_store}

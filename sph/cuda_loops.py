@@ -185,6 +185,7 @@ def build(bodies, stamped=False):
     force_a12_drho = bodies["dim"] > 1 or bodies["diffusion"]
     force_div = bodies["divergence"]
     elastic = bodies["elastic"]
+    corrected = bodies["corrected"]
 
     @device
     def team_sums(busy, i, hi, lane, t, buf, s):
@@ -219,8 +220,9 @@ def build(bodies, stamped=False):
         active = i < n and s.kind[min(i, n - 1)] != FROZEN
         a0, a1, a2, dei, drhoi, divi, vsig = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         grad = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        moment = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         if active:
-            a0, a1, a2, dei, drhoi, divi, vsig, grad = force_sums(i, lane, TEAM, s)
+            a0, a1, a2, dei, drhoi, divi, vsig, grad, moment = force_sums(i, lane, TEAM, s)
         buf[t, 0], buf[t, 1], buf[t, 2] = a0, dei, vsig
         a0, dei, vsig = _team_combine(buf, t, lane, 3, 2)
         if force_a12_drho:
@@ -237,8 +239,14 @@ def build(bodies, stamped=False):
             buf[t, 0], buf[t, 1], buf[t, 2] = grad[6], grad[7], grad[8]
             g6, g7, g8 = _team_combine(buf, t, lane, 3, -1)
             grad = (g0, g1, g2, g3, g4, g5, g6, g7, g8)
+        if corrected:  # the moment matrix's
+            buf[t, 0], buf[t, 1], buf[t, 2] = moment[0], moment[1], moment[2]
+            m0, m1, m2 = _team_combine(buf, t, lane, 3, -1)
+            buf[t, 0], buf[t, 1], buf[t, 2] = moment[3], moment[4], moment[5]
+            m3, m4, m5 = _team_combine(buf, t, lane, 3, -1)
+            moment = (m0, m1, m2, m3, m4, m5)
         if active and lane == 0:
-            force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, s)
+            force_store(i, a0, a1, a2, dei, drhoi, divi, vsig, grad, moment, s)
             return s.dt_i[i]
         return math.inf
 

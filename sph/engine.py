@@ -19,7 +19,7 @@ from sph.neighbours import LEVELS_MAX
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
          "pressure-energy", "tait-eos", "gravity", "no-tension", "stiff-eos", "elastic", "von-mises",
-         "artificial-stress")
+         "artificial-stress", "kernel-correction")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -85,6 +85,7 @@ class Scene:
     dp: float = 0.0             # artificial-stress: the initial particle spacing
     precision: str = "float64"  # storage of the fields not ACCUMULATED (PRECISIONS)
     frozen: np.ndarray = None
+    held: np.ndarray = None     # bool (N,): held in place at their velocity (a clamp)
     name: str = "scene"
     full_domain_particles: int = 0  # the fluid count without trimming (0: not trimmed)
     box: tuple = ()             # (lo, hi) of each axis after the first
@@ -204,7 +205,8 @@ def check_terms(terms):
              "no-tension": ("tait-eos", "floors a liquid's pressure (tait-eos)"),
              "elastic": ("stiff-eos", "is a solid's deviatoric stress, with stiff-eos its pressure"),
              "von-mises": ("elastic", "limits the deviatoric stress of elastic"),
-             "artificial-stress": ("elastic", "acts on a solid's stress (elastic)")}
+             "artificial-stress": ("elastic", "acts on a solid's stress (elastic)"),
+             "kernel-correction": ("elastic", "corrects a solid's velocity gradient (elastic)")}
     for term, (other, why) in needs.items():
         if term in terms and other not in terms:
             bad(f"{term} {why}")
@@ -290,6 +292,7 @@ def initial_state(scene):
     real = np.dtype(scene.precision)
     grid_f, grid_i, ncells = _grid(scene)
     frozen = np.zeros(n, bool) if scene.frozen is None else np.asarray(scene.frozen, bool)
+    held = np.zeros(n, bool) if scene.held is None else np.asarray(scene.held, bool)
     rho = scene.rho.astype(np.float64)
     p, c = eos_host(scene, rho, scene.e)
     ctl = np.zeros(S.CTL_SIZE)
@@ -307,7 +310,7 @@ def initial_state(scene):
     state.update({
         "pid": np.arange(n, dtype=np.int64), "acc": z((dim, n)), "acc_old": z((dim, n)),
         "de": z(n), "de_old": z(n), "drho": z(n), "drho_old": z(n),
-        "kind": np.where(frozen, S.FROZEN, 0).astype(np.int32), "keys": z(n, np.int64),
+        "kind": np.where(frozen, S.FROZEN, np.where(held, S.HELD, 0)).astype(np.int32), "keys": z(n, np.int64),
         "cell_start": z(ncells, np.int64), "cell_count": z(ncells, np.int64), "dt_i": z(n),
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
         "fail": np.array([S.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),

@@ -59,6 +59,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
     hydrostatic = liquid and "gravity" in terms
     elastic = "elastic" in terms
     art = "artificial-stress" in terms
+    corrected = "kernel-correction" in terms
     top = dim - 1
     visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
@@ -123,8 +124,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
     def force_sums(i, lane, lanes, s):
         """Particle i's pair sums for the forces: acceleration, de/dt, the diffusion part
         of drho/dt, sum m_j v_ij . grad W_ij, the largest signal speed, and for a solid
-        the sums sum_j m_j (v_i - v_j)_a dW_ij/dx_b (index 3 a + b) of its velocity
-        gradient (zeros otherwise)."""
+        the sums sum_j w_j (v_i - v_j)_a dW_ij/dx_b (index 3 a + b) of its velocity
+        gradient, w_j = m_j, and with kernel-correction w_j = V_j = m_j / rho_j and the
+        moment matrix's sum_j V_j (x_i - x_j)_a dW_ij/dx_b (a tensor; zeros otherwise)."""
         vel, m, h, rho, e, p, c, omega, par = s.vel, s.m, s.h, s.rho, s.e, s.p, s.c, s.omega, s.par
         alpha, beta, eps, alpha_u, delta = par[ALPHA], par[BETA], par[EPS], par[ALPHA_U], par[DELTA]
         gm2 = (par[GAMMA] - 1.0) * (par[GAMMA] - 1.0)
@@ -147,8 +149,10 @@ def make_pairs(dim, kernel, terms, search, boundary):
         sxx, syy, szz = (s.S[XX, i] * q, s.S[YY, i] * q, s.S[ZZ, i] * q) if elastic else (0.0, 0.0, 0.0)
         sxy, sxz, syz = (s.S[XY, i] * q, s.S[XZ, i] * q, s.S[YZ, i] * q) if elastic else (0.0, 0.0, 0.0)
         rxx, ryy, rxy = (s.R[XX, i], s.R[YY, i], s.R[XY, i]) if art else (0.0, 0.0, 0.0)
-        # sum m_j (v_i - v_j)_a dW/dx_b, the velocity gradient's sums
+        # sum w_j (v_i - v_j)_a dW/dx_b, the velocity gradient's sums (w_j = m_j, or with
+        # kernel-correction V_j = m_j / rho_j), and sum V_j r_a r_b f, the moment matrix's
         g00, g01, g02, g10, g11, g12, g20, g21, g22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        mxx, myy, mzz, mxy, mxz, myz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         seen = 0
         li = level_of(i, s)
         for img in range(images(i, s)):
@@ -237,16 +241,21 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                 txy += wn * (rxy + fx * fy * s.R[XY, u])
                                 tyy += wn * (ryy + s.R[YY, u])
                             mf = m[u] * f
+                            wf = mf * inv_rhoj if corrected else mf
                             if dim == 1:
                                 a0 += mf * txx * r0
-                                g00 += mf * v0 * r0
+                                g00 += wf * v0 * r0
+                                mxx += wf * r0 * r0
                             elif dim == 2:
                                 a0 += mf * (txx * r0 + txy * r1)
                                 a1 += mf * (txy * r0 + tyy * r1)
-                                g00 += mf * v0 * r0
-                                g01 += mf * v0 * r1
-                                g10 += mf * v1 * r0
-                                g11 += mf * v1 * r1
+                                g00 += wf * v0 * r0
+                                g01 += wf * v0 * r1
+                                g10 += wf * v1 * r0
+                                g11 += wf * v1 * r1
+                                mxx += wf * r0 * r0
+                                mxy += wf * r0 * r1
+                                myy += wf * r1 * r1
                             else:
                                 txz = sxz + fx * fz * s.S[XZ, u] * qj
                                 tyz = syz + fy * fz * s.S[YZ, u] * qj
@@ -254,15 +263,21 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                 a0 += mf * (txx * r0 + txy * r1 + txz * r2)
                                 a1 += mf * (txy * r0 + tyy * r1 + tyz * r2)
                                 a2 += mf * (txz * r0 + tyz * r1 + tzz * r2)
-                                g00 += mf * v0 * r0
-                                g01 += mf * v0 * r1
-                                g02 += mf * v0 * r2
-                                g10 += mf * v1 * r0
-                                g11 += mf * v1 * r1
-                                g12 += mf * v1 * r2
-                                g20 += mf * v2 * r0
-                                g21 += mf * v2 * r1
-                                g22 += mf * v2 * r2
+                                g00 += wf * v0 * r0
+                                g01 += wf * v0 * r1
+                                g02 += wf * v0 * r2
+                                g10 += wf * v1 * r0
+                                g11 += wf * v1 * r1
+                                g12 += wf * v1 * r2
+                                g20 += wf * v2 * r0
+                                g21 += wf * v2 * r1
+                                g22 += wf * v2 * r2
+                                mxx += wf * r0 * r0
+                                myy += wf * r1 * r1
+                                mzz += wf * r2 * r2
+                                mxy += wf * r0 * r1
+                                mxz += wf * r0 * r2
+                                myz += wf * r1 * r2
                         if conductivity:
                             dei += m[u] * T.price_conductivity(ei, e[u], pi, pj, rhoi, rhoj, alpha_u) * f * r
                         if divergence:
@@ -278,6 +293,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                             drhoi += delta * hij * (ci + cj) * m[u] * inv_rhoj * jump * f
                         sig = T.signal_velocity(ci, cj, vr * inv_r)
                         vsig = sig if sig > vsig else vsig  # max() orders NaNs too, some eight instructions
-        return a0, a1, a2, dei, drhoi, divi, vsig, (g00, g01, g02, g10, g11, g12, g20, g21, g22)
+        return (a0, a1, a2, dei, drhoi, divi, vsig, (g00, g01, g02, g10, g11, g12, g20, g21, g22),
+                (mxx, myy, mzz, mxy, mxz, myz))
 
     return density_sums, force_sums

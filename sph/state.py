@@ -70,6 +70,7 @@ DT_FAIL = FAIL_FIELDS.index("dt") + 1
 XX, YY, ZZ, XY, XZ, YZ = range(6)
 TENSOR = 6
 FROZEN = 1  # kind of a particle that keeps its state (an open end's buffer)
+HELD = 2    # kind of a particle held in place, its other fields moving (a solid's clamp)
 
 
 def record(arrays):

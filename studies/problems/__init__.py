@@ -14,6 +14,7 @@ from studies.problems.implosion import Implosion
 from studies.problems.isentropic import IsentropicVortex
 from studies.problems.liquid import Liquid
 from studies.problems.piecewise import Piecewise
+from studies.problems.plate import Plate
 from studies.problems.riemann import Riemann
 from studies.problems.sedov import Sedov
 from studies.problems.solid import Piston
@@ -22,7 +23,7 @@ from studies.problems.vortex import Vortex
 
 CATALOG = Path(__file__).parent
 KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square, IsentropicVortex,
-                                         Liquid, Piston)}
+                                         Liquid, Piston, Plate)}
 
 
 def parse(data, name="<problem>"):

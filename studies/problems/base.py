@@ -26,7 +26,8 @@ class Lattice:
     the full domain (the resolution n refers to it, also where domain = "auto" keeps
     fewer). In 2D and 3D, `transverse` holds the other axes' positions (dim - 1, N), `box`
     their extents, `modes` their boundaries (periodic or free) and `dx` the spacing along
-    axis 0 (in 1D: `spacing`)."""
+    axis 0 (in 1D: `spacing`). Frozen particles are buffer ends, or with `held` a solid's
+    clamp: they keep their place and state and the ends stay free."""
 
     x: np.ndarray
     spacing: np.ndarray
@@ -37,6 +38,7 @@ class Lattice:
     box: tuple = ()
     dx: np.ndarray = None
     modes: tuple = ()
+    held: bool = False  # the frozen particles hold still (a clamp), not buffer ends
 
     @property
     def axis_spacing(self):

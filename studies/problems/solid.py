@@ -18,15 +18,28 @@ from studies.io.errors import InputError
 from studies.problems.base import Lattice, Problem, extruded, no_auto_domain, number, table
 from sph.kernels import SUPPORT
 
-MATERIAL_KEYS = frozenset({"rho0", "bulk", "shear", "yield", "jc_b", "jc_n"})
+MATERIAL_KEYS = frozenset({"rho0", "bulk", "shear", "young", "poisson", "yield", "jc_b", "jc_n"})
 BAR_KEYS = frozenset({"length", "speed"})
 
 
 def material(data):
-    """The checked material table: rho0, bulk (K), shear (G), yield (Y, Johnson & Cook's A),
-    and the optional hardening jc_b (B, default 0) and jc_n (n, default 1)."""
-    table_ = table(data, "material", MATERIAL_KEYS, "rho0, bulk, shear, yield (jc_b, jc_n)")
-    out = {k: number(table_, k, "material.", positive=True) for k in ("rho0", "bulk", "shear", "yield")}
+    """The checked material table: rho0, the moduli as bulk (K) and shear (G) or as young
+    (E) and poisson (nu), and for plasticity yield (Y, Johnson & Cook's A; 0 where the
+    table has none: an elastic solid) with the optional hardening jc_b (B, default 0)
+    and jc_n (n, default 1)."""
+    table_ = table(data, "material", MATERIAL_KEYS, "rho0 and bulk, shear or young, poisson (yield, jc_b, jc_n)")
+    out = {"rho0": number(table_, "rho0", "material.", positive=True)}
+    if "young" in table_ or "poisson" in table_:
+        if "bulk" in table_ or "shear" in table_:
+            raise InputError("material: give the moduli as bulk and shear or as young and poisson, not both")
+        young = number(table_, "young", "material.", positive=True)
+        nu = number(table_, "poisson", "material.")
+        if not -1.0 < nu < 0.5:
+            raise InputError(f"material.poisson = {nu!r}: must lie in (-1, 0.5)")
+        out["bulk"], out["shear"] = young / (3.0 * (1.0 - 2.0 * nu)), young / (2.0 * (1.0 + nu))
+    else:
+        out.update({k: number(table_, k, "material.", positive=True) for k in ("bulk", "shear")})
+    out["yield"] = number(table_, "yield", "material.", positive=True) if "yield" in table_ else 0.0
     out["jc_b"] = number(table_, "jc_b", "material.", nonneg=True) if "jc_b" in table_ else 0.0
     out["jc_n"] = number(table_, "jc_n", "material.", positive=True) if "jc_n" in table_ else 1.0
     return out
@@ -50,6 +63,8 @@ class Piston(Problem):
     @classmethod
     def from_data(cls, data, common):
         mat = material(data)
+        if mat["yield"] == 0.0:
+            raise InputError("material.yield: missing (the piston's plastic wave needs a yield stress)")
         bar = table(data, "bar", BAR_KEYS, "length, speed")
         bar = {k: number(bar, k, "bar.", positive=True) for k in BAR_KEYS}
         if common["boundary"] != "reflective":

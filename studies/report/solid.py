@@ -10,6 +10,7 @@ import numpy as np
 
 SPEED_TARGET = 0.01     # issue 37: precursor and plastic wave speeds within 1%
 PLATEAU_TARGET = 0.02   # issue 37: the plateau stresses within 2%
+PERIOD_TARGET = 0.03    # issue 37: the plate's period within 3% of the thin-plate value
 
 
 def binned(x, q, dx):
@@ -137,3 +138,79 @@ def convergence_figure(table, path):
     with replacing(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
+
+
+def zero_crossings(t, y):
+    """The times where y changes sign, linearly interpolated, t = 0 first (the tip starts
+    at rest height, moving)."""
+    k = np.nonzero(np.sign(y[1:]) * np.sign(y[:-1]) < 0)[0]
+    return np.concatenate([[t[0]], t[k] + (t[k + 1] - t[k]) * y[k] / (y[k] - y[k + 1])])
+
+
+def plate_measures(sol):
+    """The plate's period (twice the mean time between the tip's zero crossings) against
+    the thin-plate one, and how its swing decays: the last full swing's peak over the
+    first's (NaN where the run holds fewer than two half periods)."""
+    t, y = sol["time"].values, sol["tip_y"].values
+    zeros = zero_crossings(t, y)
+    period = 2.0 * float(np.mean(np.diff(zeros))) if zeros.size >= 3 else np.nan
+    peaks = [float(np.max(np.abs(y[(t >= a) & (t <= b)]))) for a, b in zip(zeros[:-1], zeros[1:])]
+    thin = float(sol.attrs["period_thin_plate"])
+    return {"period": period, "period_ratio": period / thin, "half_periods": zeros.size - 1,
+            "first_peak": peaks[0] if peaks else np.nan,
+            "decay": peaks[-1] / peaks[0] if len(peaks) >= 2 else np.nan}
+
+
+def plate_figure(solutions, problem, path, references=()):
+    """The tip's deflection against time for runs at several resolutions, beside the
+    thin-plate swing (amplitude tip speed / omega at the thin-plate period) and the
+    periods of `references` ((label, period) pairs) marked on the time axis."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from studies.io.atomic import replacing
+
+    fig, ax = plt.subplots(figsize=(10, 4.6))
+    for label, sol in solutions.items():
+        e = plate_measures(sol)
+        ax.plot(sol["time"].values, sol["tip_y"].values * 1e3, lw=1.3,
+                label=f"{label}: T = {e['period']:.4f} s ({e['period_ratio']:.3f} T_thin)")
+    t = np.linspace(0.0, problem.t_end, 600)
+    omega = 2.0 * np.pi / problem.period
+    ax.plot(t, problem.tip_speed / omega * np.sin(omega * t) * 1e3, "k--", lw=1.0,
+            label=f"thin plate, T_thin = {problem.period:.4f} s")
+    for k, (label, period) in enumerate(references):
+        ax.axvline(period, color=f"C{k + 6}", ls=":", lw=1.2, label=f"{label}: T = {period:.4f} s")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("tip deflection (mm)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower left")
+    ax.set_title(f"{problem.name}: Gray's plate, tip speed {problem.tip_speed:.3f} m/s; n particles across its "
+                 f"{problem.plate['thickness']} m")
+    fig.tight_layout()
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+
+def timoshenko(problem):
+    """The plate's first period by Timoshenko's beam (reference.beam)."""
+    from reference.beam import timoshenko_period
+    young, nu = problem.young_poisson
+    return timoshenko_period(young, nu, problem.material["rho0"], problem.plate["length"], problem.plate["thickness"])
+
+
+def period_limit(n, period, plate):
+    """T_inf, c, p of a least-squares fit T(n) = T_inf + c n^-p to the periods of the plate
+    problem at resolutions n (at least three), and T_inf against its thin-plate and
+    Timoshenko periods."""
+    from scipy.optimize import curve_fit
+    n, period = np.asarray(n, float), np.asarray(period, float)
+
+    def model(x, t_inf, c, p):
+        return t_inf + c * x ** -p
+
+    (t_inf, c, p), _ = curve_fit(model, n, period, p0=(period[-1], (period[0] - period[-1]) * n[0], 1.0),
+                                 maxfev=20000)
+    return {"limit": float(t_inf), "coefficient": float(c), "order": float(p), "n": [int(k) for k in n],
+            "thin": plate.period, "limit_ratio": float(t_inf) / plate.period, "timoshenko": timoshenko(plate)}

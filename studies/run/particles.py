@@ -18,7 +18,10 @@ def drifts(scene, state):
     relative to sum m |v| + sum m c, since the total can be zero; energy only where the
     scene solves its equation: a liquid's is not a total without the potential and elastic
     parts)."""
-    fluid0 = ~scene.frozen if scene.frozen is not None else np.ones(scene.n, bool)
+    fluid0 = np.ones(scene.n, bool)
+    for fixed in (scene.frozen, scene.held):
+        if fixed is not None:
+            fluid0 &= ~np.asarray(fixed, bool)
     fluid = state["kind"] == 0
     before = totals(scene.m[fluid0], scene.vel[:, fluid0], scene.e[fluid0])
     after = totals(state["m"][fluid], state["vel"][:, fluid], state["e"][fluid])

@@ -1,7 +1,7 @@
-"""The solid study: the elastic-plastic piston in 1D and in a laterally periodic 2D box at
-several resolutions, each run's Solution kept in RUNS/<scene>-n<n>.nc (an interrupted
-study resumes); then one table (solids.nc, summary.md) and the figures against the exact
-solution."""
+"""The solid study: the elastic-plastic piston in 1D and in a laterally periodic 2D box,
+and Gray's oscillating plate, at several resolutions, each run's Solution kept in
+RUNS/<scene>-n<n>.nc (an interrupted study resumes); then one table (solids.nc,
+summary.md) and the figures against the exact solution and the plate's periods."""
 from pathlib import Path
 
 import numpy as np
@@ -13,12 +13,16 @@ from studies.io.errors import InputError
 from studies.io.solution import write_netcdf
 from studies.report import solid as report
 from studies.run.resume import run_cases
-from studies.run.solid import run_piston
+from studies.run.solid import run_piston, run_plate
 
 # n across the 1 cm bar: the precursor's plateau between the waves is some 1.3 mm at
 # t_end, 13 spacings at n = 100 and 420 at 3200
-PLAN = {"piston-1d": (100, 200, 400, 800, 1600, 3200), "piston-2d": (200, 400, 800)}
-METRICS = ("n_particles", "steps", "wall_s", "U1_error", "U2_error", "sigma1_error", "sigma2_error", "L1_sigma")
+# t_end; the plate's n across its thickness, 6 to 12 (some 450 to 2800 particles; 12 takes
+# some 7 minutes on two cores)
+PLAN = {"piston-1d": (100, 200, 400, 800, 1600, 3200), "piston-2d": (200, 400, 800), "plate-2d": (6, 8, 10, 12)}
+PISTON = ("U1_error", "U2_error", "sigma1_error", "sigma2_error", "L1_sigma")
+PLATE = ("period", "period_ratio", "decay")
+METRICS = ("n_particles", "steps", "wall_s") + PISTON + PLATE
 
 
 def run(out, plan=PLAN, backend="auto", stream=print):
@@ -29,7 +33,8 @@ def run(out, plan=PLAN, backend="auto", stream=print):
 
     def run_one(key):
         problem, method = scenes.method_for(key[0], {"n": key[1]})
-        return run_piston(problem, method, backend=backend)[0]
+        runner = run_plate if problem.kind == "plate" else run_piston
+        return runner(problem, method, backend=backend)[0]
 
     solutions = run_cases(todo, stream, run_one)
     table = summarize(solutions)
@@ -43,33 +48,65 @@ def run(out, plan=PLAN, backend="auto", stream=print):
 def summarize(solutions):
     rows = []
     for (name, n), sol in solutions.items():
-        e = report.piston_measures(sol, problems.load(name))
-        rows.append(((name, n), dict(e, n_particles=sol.attrs["n_fluid"], steps=sol.attrs["steps"],
-                                     wall_s=sol.attrs["wall_s"])))
+        row = dict.fromkeys(METRICS, np.nan)
+        problem = problems.load(name)
+        e = report.plate_measures(sol) if problem.kind == "plate" else report.piston_measures(sol, problem)
+        row.update({k: e[k] for k in (PLATE if problem.kind == "plate" else PISTON)})
+        row.update(n_particles=sol.attrs["n_fluid"], steps=sol.attrs["steps"], wall_s=sol.attrs["wall_s"])
+        rows.append(((name, n), row))
     data = {m: ("case", np.array([r[m] for _, r in rows], float)) for m in METRICS}
-    return xr.Dataset(data, coords={"case": [f"{name} n={n}" for (name, n), _ in rows],
-                                    "scene": ("case", [k[0] for k, _ in rows]), "n": ("case", [k[1] for k, _ in rows])},
-                      attrs={"solver": "sph", "study": "solids",
-                             "targets": f"wave speeds within {report.SPEED_TARGET:.0%}, plateau stresses within "
-                                        f"{report.PLATEAU_TARGET:.0%} (issue 37)"})
+    table = xr.Dataset(data, coords={"case": [f"{name} n={n}" for (name, n), _ in rows],
+                                     "scene": ("case", [k[0] for k, _ in rows]),
+                                     "n": ("case", [k[1] for k, _ in rows])},
+                       attrs={"solver": "sph", "study": "solids",
+                              "targets": f"piston: wave speeds within {report.SPEED_TARGET:.0%}, plateau stresses "
+                                         f"within {report.PLATEAU_TARGET:.0%}; plate: period within "
+                                         f"{report.PERIOD_TARGET:.0%} of the thin-plate one (issue 37)"})
+    plate = table.where(table["scene"] == "plate-2d", drop=True)
+    if plate.sizes["case"] >= 3:
+        fit = report.period_limit(plate["n"].values, plate["period"].values, problems.load("plate-2d"))
+        table.attrs.update({f"plate_{k}": v for k, v in fit.items()})
+    return table
 
 
 def markdown(table):
     lines = ["| case | particles | steps | time loop (s) | precursor speed | plastic wave speed | HEL stress | "
              "plateau stress | L1(sigma) / abs(sigma_2) |", "|---|---|---|---|---|---|---|---|---|"]
+    plate = []
     for k, case in enumerate(table["case"].values):
         r = {m: float(table[m].values[k]) for m in METRICS}
-        lines.append(f"| {case} | {r['n_particles']:.0f} | {r['steps']:.0f} | {r['wall_s']:.2f} | "
-                     f"{r['U1_error']:+.2%} | {r['U2_error']:+.2%} | {r['sigma1_error']:+.2%} | "
-                     f"{r['sigma2_error']:+.3%} | {r['L1_sigma']:.2e} |")
+        head = f"| {case} | {r['n_particles']:.0f} | {r['steps']:.0f} | {r['wall_s']:.2f} | "
+        if np.isfinite(r["period"]):
+            plate.append(head + f"{r['period']:.4f} | {r['period_ratio']:.3f} | {r['decay']:.3f} |")
+        elif np.isfinite(r["U1_error"]):
+            lines.append(head + f"{r['U1_error']:+.2%} | {r['U2_error']:+.2%} | {r['sigma1_error']:+.2%} | "
+                         f"{r['sigma2_error']:+.3%} | {r['L1_sigma']:.2e} |")
+    if plate:
+        lines += ["", "| case | particles | steps | time loop (s) | period (s) | over thin-plate | "
+                  "last swing over first |", "|---|---|---|---|---|---|---|"] + plate
+        if "plate_limit" in table.attrs:
+            a = table.attrs
+            lines += ["", f"Plate period fitted as T_inf + c n^-p over n = {a['plate_n']}: T_inf = "
+                      f"{a['plate_limit']:.4f} s ({a['plate_limit_ratio']:.3f} of the thin-plate "
+                      f"{a['plate_thin']:.4f} s, {a['plate_limit'] / a['plate_timoshenko']:.3f} of Timoshenko's "
+                      f"{a['plate_timoshenko']:.4f} s), order p = {a['plate_order']:.2f}."]
     return "\n".join(lines) + "\n"
 
 
 def figures(solutions, table, out):
     for name in sorted({k[0] for k in solutions}):
         chosen = {f"n = {n}": sol for (s, n), sol in sorted(solutions.items()) if s == name}
-        report.piston_figure(chosen, problems.load(name), out / f"{name}.png")
-    report.convergence_figure(table, out / "piston-convergence.png")
+        problem = problems.load(name)
+        if problem.kind == "plate":
+            refs = [("Timoshenko", report.timoshenko(problem))]
+            if "plate_limit" in table.attrs:
+                refs.append(("SPH, fitted n -> inf", table.attrs["plate_limit"]))
+            report.plate_figure(chosen, problem, out / f"{name}.png", refs)
+        else:
+            report.piston_figure(chosen, problem, out / f"{name}.png")
+    pistons = table.where(table["scene"] != "plate-2d", drop=True)
+    if pistons.sizes["case"]:
+        report.convergence_figure(pistons, out / "piston-convergence.png")
 
 
 def parse_plan(ns):

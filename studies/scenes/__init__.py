@@ -165,7 +165,9 @@ def build(problem, method, name=None):
     boundary, domain = method["boundary"], problem.domain
     if boundary == "buffer" and lat.transverse is not None and not lat.frozen.any():
         boundary = "free"  # a radial problem's free edges: its gas is cold, nothing comes in
-    if lat.frozen.any():  # buffer ends: open boundaries at the fluid's initial extent
+    if lat.held:  # a clamp's held particles among free ends
+        boundary = "free"
+    elif lat.frozen.any():  # buffer ends: open boundaries at the fluid's initial extent
         half = 0.5 * lat.axis_spacing[~lat.frozen]
         boundary = "open"
         domain = (float(np.min(x[~lat.frozen] - half)), float(np.max(x[~lat.frozen] + half)))
@@ -173,6 +175,7 @@ def build(problem, method, name=None):
                                                   "alpha_min", "switch_sigma", "eta")}
     return Scene(pos=pos, vel=problem.velocity(pos, v), rho=rho, e=e, m=np.broadcast_to(np.asarray(lat.mass, float), x.shape).copy(), h=h,
                  gamma=problem.gamma, t_end=problem.t_end, domain=domain, terms=tuple(method["terms"]),
-                 kernel=method["kernel"], boundary=boundary, precision=method["precision"], frozen=lat.frozen,
+                 kernel=method["kernel"], boundary=boundary, precision=method["precision"],
+                 frozen=None if lat.held else lat.frozen, held=lat.frozen if lat.held else None,
                  name=name or problem.name, full_domain_particles=lat.full, box=lat.box,
                  transverse=lat.modes, dp=float(lat.spacing.max()), **coefficients, **problem.constants())

@@ -9,7 +9,7 @@ import pytest
 from reference.piston import piston
 from studies import problems, scenes
 from studies.report.solid import PLATEAU_TARGET, SPEED_TARGET, piston_measures
-from studies.run.solid import run_piston
+from studies.run.solid import run_piston, run_plate
 
 
 def measures(name, n):
@@ -75,3 +75,57 @@ def test_piston_problem_refuses_bad_input():
         problems.parse(dict(data, boundary="periodic"))
     with pytest.raises(problems.InputError, match=r"bar\.speed: missing"):
         problems.parse(dict(data, bar={"length": 0.01}))
+
+
+def test_plate_periods_by_hand():
+    """The plate's thin-plate period is the data file's 0.25406 s
+    (../shared/data/oscillating_plate_gray2001.csv, kL = 1.875); Timoshenko's strip tends
+    to it when slender (L/H = 100) and, as thick as Gray's (L/H = 10), swings 0.96% slower
+    (shear and rotary inertia: where the thin-plate formula is approximate); the mode is
+    1 at the tip and 0 at the clamp."""
+    from reference.beam import thin_plate_period, timoshenko_period
+    plate = problems.load("plate-2d")
+    assert plate.period == pytest.approx(0.25406, abs=1e-5)
+    assert thin_plate_period(2e6, 0.3975, 1000.0, 0.2, 0.02, kl=1.875) == pytest.approx(plate.period, rel=1e-12)
+    slender = timoshenko_period(2e6, 0.3975, 1000.0, 2.0, 0.02) / thin_plate_period(2e6, 0.3975, 1000.0, 2.0, 0.02)
+    assert slender == pytest.approx(1.0, abs=2e-4)
+    thick = timoshenko_period(2e6, 0.3975, 1000.0, 0.2, 0.02) / thin_plate_period(2e6, 0.3975, 1000.0, 0.2, 0.02)
+    assert thick == pytest.approx(1.0096, abs=5e-4)
+    assert plate.mode([0.2])[0] == pytest.approx(1.0, rel=1e-12)
+    assert plate.mode([-0.01, 0.0]) == pytest.approx([0.0, 0.0], abs=1e-12)
+
+
+def test_plate_clamp_holds_and_carries_stress():
+    """The clamp's held particles keep their place and zero velocity while their stress
+    moves with the bending (the root carries the largest moment); the free end's column
+    starts with the mode's speed at its place, half a spacing inside the tip."""
+    import dataclasses
+    import numpy as np
+    from sph import engine
+    problem, method = scenes.method_for("plate-2d", {"n": 6})
+    problem = dataclasses.replace(problem, t_end=0.01)
+    scene = scenes.build(problem, method)
+    held = scene.held
+    assert held.sum() == 6 * 15 and np.all(scene.pos[0][held] < 0.0)
+    tip = scene.pos[0] > 0.2 - 0.02 / 6
+    assert scene.vel[1][tip] == pytest.approx(problem.tip_speed * problem.mode(scene.pos[0][tip]), rel=1e-12)
+    assert scene.vel[1][tip] == pytest.approx(np.full(tip.sum(), problem.tip_speed), rel=0.02)  # dx / 2 inside
+    state = engine.run(scene, backend="cpu")["state"]
+    assert np.array_equal(state["pos"][:, held], scene.pos[:, held])
+    assert np.all(state["vel"][:, held] == 0.0)
+    assert np.abs(state["S"][:, held]).max() > 0.0
+    assert state["kind"][held].tolist() == [2] * int(held.sum())
+
+
+@pytest.mark.slow
+def test_plate_period_converges_toward_thin_plate():
+    """Measured (reports/solids): T / T_thin = 1.45 at n = 6 and 1.31 at n = 8, the
+    excess falling about as 1 / n (each free surface's layer of about 0.6 dx bends
+    little); the finer run is closer, and both are longer than Timoshenko's."""
+    from studies.report.solid import plate_measures, timoshenko
+    periods = {}
+    for n in (6, 8):
+        problem, method = scenes.method_for("plate-2d", {"n": n})
+        periods[n] = plate_measures(run_plate(problem, method, backend="cpu")[0])["period"]
+    assert timoshenko(problem) < periods[8] < periods[6]
+    assert (periods[6] - problem.period) / (periods[8] - problem.period) > (8 / 6) ** 0.7
