@@ -42,6 +42,8 @@ def _run(args, report):
             raise InputError(f"--{flag}: needs a 2D or 3D problem; {problem.name} has dim = 1")
     if problem.kind == "liquid":
         return _run_liquid(problem, method, args)
+    if problem.kind in ("piston", "plate", "rings"):
+        return _run_solid(problem, method, args)
     if args.animate:
         if Path(args.animate).suffix.lower() != ".gif":
             raise InputError(f"--animate = {args.animate!r}: the animation is a GIF (name it NAME.gif)")
@@ -118,3 +120,49 @@ def _run_liquid(problem, method, args):
     if args.render:
         from studies.cli.render import draw
         return draw(sol, problem, "p", args.render)
+
+
+def _run_solid(problem, method, args):
+    """A solid scene: its measures against its reference (the piston's exact waves, the
+    plate's periods, the rings' rebound and pieces), the figure of them (--plot)."""
+    for flag in ("map", "render", "animate", "snapshots"):
+        if getattr(args, flag):
+            raise InputError(f"--{flag}: not for a solid scene ({problem.name}); --plot draws it, --out keeps it")
+    from sph.engine import SimulationError
+    from studies.report import solid as report
+    from studies.run.solid import run_piston, run_plate, run_rings
+    runner = {"plate": run_plate, "rings": run_rings, "piston": run_piston}[problem.kind]
+    try:
+        sol, result = runner(problem, method, backend=args.backend)
+    except SimulationError as err:
+        raise FloatingPointError(str(err)) from None
+    print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
+    print(f"{problem.name}: {sol.attrs['n_fluid']} particles (n = {method['n']}), steps={sol.attrs['steps']}, "
+          f"time loop {sol.attrs['wall_s']:.2f} s")
+    label = f"sph, n = {method['n']}"
+    if problem.kind == "rings":
+        e = report.rings_measures(sol)
+        print(f"the left ring's velocity at the end over the start {e['rebound']:+.3f} (-1: an elastic rebound), "
+              f"{e['fragments']} pieces (2: both whole; the least share of a ring in its largest piece "
+              f"{e['whole']:.4f}), total energy {e['energy_change']:+.1%}")
+        if args.plot:
+            report.rings_figure({label: sol}, problem, args.plot)
+    elif problem.kind == "plate":
+        e = report.plate_measures(sol)
+        print(f"period {e['period']:.4f} s over {e['half_periods']} half periods: {e['period_ratio']:.3f} of the "
+              f"thin-plate {problem.period:.4f} s (Timoshenko {report.timoshenko(problem):.4f} s); last swing "
+              f"over first {e['decay']:.3f}")
+        if args.plot:
+            report.plate_figure({label: sol}, problem, args.plot, [("Timoshenko", report.timoshenko(problem))])
+    else:
+        e = report.piston_measures(sol, problem)
+        print(f"precursor speed {e['U1_error']:+.2%}, plastic wave {e['U2_error']:+.2%}, HEL stress "
+              f"{e['sigma1_error']:+.2%}, plateau {e['sigma2_error']:+.3%} from the exact solution; "
+              f"L1(sigma_xx) / abs(sigma_2) = {e['L1_sigma']:.3e}")
+        if args.plot:
+            report.piston_figure({label: sol}, problem, args.plot)
+    if args.plot:
+        print(f"wrote {args.plot}")
+    if args.out:
+        from studies.io.solution import write_netcdf
+        print(f"wrote {write_netcdf(sol, args.out)}")

@@ -16,6 +16,7 @@ from studies.problems.liquid import Liquid
 from studies.problems.piecewise import Piecewise
 from studies.problems.plate import Plate
 from studies.problems.riemann import Riemann
+from studies.problems.rings import Rings
 from studies.problems.sedov import Sedov
 from studies.problems.solid import Piston
 from studies.problems.square import Square
@@ -23,7 +24,7 @@ from studies.problems.vortex import Vortex
 
 CATALOG = Path(__file__).parent
 KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square, IsentropicVortex,
-                                         Liquid, Piston, Plate)}
+                                         Liquid, Piston, Plate, Rings)}
 
 
 def parse(data, name="<problem>"):

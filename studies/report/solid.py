@@ -214,3 +214,49 @@ def period_limit(n, period, plate):
                                  maxfev=20000)
     return {"limit": float(t_inf), "coefficient": float(c), "order": float(p), "n": [int(k) for k in n],
             "thin": plate.period, "limit_ratio": float(t_inf) / plate.period, "timoshenko": timoshenko(plate)}
+
+
+def rings_figure(solutions, problem, path):
+    """The rings at the run's instants (one row a run), coloured by von Mises' stress on
+    one scale, with each run's rebound and pieces in its row's title."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from studies.io.atomic import replacing
+
+    rows = len(solutions)
+    views = max(sol.sizes["view"] for sol in solutions.values())
+    fig, axes = plt.subplots(rows, views, figsize=(3.0 * views + 1.2, 1.45 * rows + 0.7), squeeze=False,
+                             layout="constrained")
+    top = max(float(np.percentile(sol["view_q"].values, 99)) for sol in solutions.values())
+    span = 2.0 * problem.rings["centre"] + problem.rings["outer"]
+    for r, (label, sol) in enumerate(solutions.items()):
+        e = rings_measures(sol)
+        for k in range(views):
+            ax = axes[r, k]
+            ax.set_aspect("equal")
+            ax.set_xlim(-span, span)
+            ax.set_ylim(-1.15 * problem.rings["outer"], 1.15 * problem.rings["outer"])
+            ax.set_xticks([])
+            ax.set_yticks([])
+            if k >= sol.sizes["view"]:
+                continue
+            dots = ax.scatter(sol["view_x"].values[k], sol["view_y"].values[k], c=sol["view_q"].values[k] / 1e6,
+                              s=0.6, cmap="viridis", vmin=0.0, vmax=top / 1e6, rasterized=True)
+            ax.set_title(f"t = {float(sol['view_t'].values[k]) * 1e6:.0f} us", fontsize=9)
+        axes[r, 0].set_ylabel(f"{label}\nu_end / u_0 = {e['rebound']:.2f}\n{e['fragments']} pieces", fontsize=8)
+    fig.colorbar(dots, ax=axes, shrink=0.9, label="von Mises (MPa)")
+    fig.suptitle(f"{problem.name}: two rings at {problem.speed:.0f} m/s each (0.059 c0)")
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+
+def rings_measures(sol):
+    """The rings' rebound (the left ring's final mean x velocity over its initial one;
+    -1 an elastic rebound, 0 stuck), pieces at the end and the least share of a ring its
+    largest piece holds, and the total energy's change."""
+    u = sol["u_left"].values
+    return {"rebound": float(u[-1] / u[0]), "fragments": int(sol.attrs["fragments"]),
+            "whole": float(sol.attrs["whole"]),
+            "energy_change": float(sol.attrs["energy_change"])}

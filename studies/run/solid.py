@@ -48,3 +48,79 @@ def run_plate(problem, method, backend="auto", frames=FRAMES):
                          attrs={"long_name": "tip deflection: the free end's mean height", "units": "m"})
     return sol.assign(tip_y=tip_y).assign_attrs(dx=dx, period_thin_plate=problem.period,
                                                 tip_speed=problem.tip_speed), result
+
+
+# the rings' samples over the run, and the instants drawn (the nearest samples)
+RING_FRAMES = 100
+RING_VIEWS = 4
+
+
+def energies(state, bulk, shear):
+    """Kinetic and elastic energy of a solid's particles: sum m v^2 / 2 and
+    sum V (p^2 / (2 K) + S:S / (4 G)), V = m / rho (the elastic energy of a linear solid,
+    its volumetric and deviatoric parts)."""
+    s = state["S"]
+    ss = s[0] ** 2 + s[1] ** 2 + s[2] ** 2 + 2.0 * (s[3] ** 2 + s[4] ** 2 + s[5] ** 2)
+    volume = state["m"] / state["rho"]
+    kinetic = 0.5 * float(np.sum(state["m"] * np.sum(state["vel"] ** 2, axis=0)))
+    return kinetic, float(np.sum(volume * (state["p"] ** 2 / (2.0 * bulk) + ss / (4.0 * shear))))
+
+
+def pieces(pos, link):
+    """The sizes of the pieces the particles at pos (dim, N) form, largest first, two
+    being one piece where a chain of pairs closer than `link` joins them."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+    pairs = cKDTree(pos.T).query_pairs(link, output_type="ndarray")
+    n = pos.shape[1]
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return np.sort(np.bincount(connected_components(graph, directed=False)[1]))[::-1]
+
+
+def run_rings(problem, method, backend="auto", frames=RING_FRAMES):
+    """(Solution, engine result) of the rings, with series along `time` (the left ring's
+    mean x velocity, kinetic and elastic energy) and RING_VIEWS states along `view`
+    (positions and von Mises stress, for the figure); attrs: the pieces at the end
+    of both rings (fragments: 2 for two whole rings; a chain of pairs within 1.5 spacings
+    makes a piece), the smaller of the rings' largest pieces as a share of its ring
+    (whole) and the total energy's relative change."""
+    from sph.strength import von_mises
+    scene = scenes.build(problem, method)
+    dx = problem.spacing(method["n"])
+    left = scene.pos[0] < 0.0
+    bulk, shear = problem.material["bulk"], problem.material["shear"]
+    series = {"time": [], "u_left": [], "kinetic": [], "elastic": []}
+    views = []
+    wanted = [problem.t_end * k / (RING_VIEWS - 1) for k in range(RING_VIEWS)]
+    start = dict(kind=np.zeros(scene.n, np.int32), pos=scene.pos, vel=scene.vel, m=scene.m, rho=scene.rho,
+                 p=engine.eos_host(scene, scene.rho, scene.e)[0], S=np.zeros((6, scene.n)), t=0.0)
+
+    def take(frame):
+        kinetic, elastic = energies(frame, bulk, shear)
+        for key, value in (("time", frame["t"]), ("u_left", float(np.mean(frame["vel"][0][left]))),
+                           ("kinetic", kinetic), ("elastic", elastic)):
+            series[key].append(value)
+        if any(abs(frame["t"] - w) <= 0.5 * problem.t_end / (frames - 1) for w in wanted):
+            q = np.array([von_mises(tuple(frame["S"][:, i])) for i in range(frame["S"].shape[1])])
+            views.append((frame["t"], frame["pos"][0].copy(), frame["pos"][1].copy(), q))
+
+    take(start)
+    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take)
+    take(dict(result["state"], t=result["t"]))
+    sol = particles.to_solution(result, problem, method, scene)
+    time = np.array(series.pop("time"))
+    units = {"u_left": ("the left ring's mean x velocity", "m s-1"), "kinetic": ("kinetic energy", "J m-1"),
+             "elastic": ("elastic energy", "J m-1")}
+    data = {k: xr.DataArray(np.array(v), dims="time", coords={"time": time},
+                            attrs={"long_name": units[k][0], "units": units[k][1]}) for k, v in series.items()}
+    views = views[:RING_VIEWS]
+    for k, name in enumerate(("view_x", "view_y", "view_q")):
+        data[name] = xr.DataArray(np.array([v[k + 1] for v in views]), dims=("view", "particle"),
+                                  coords={"view_t": ("view", np.array([v[0] for v in views]))})
+    total = np.array(series["kinetic"]) + np.array(series["elastic"])
+    split = [pieces(result["state"]["pos"][:, side], 1.5 * dx) for side in (left, ~left)]
+    return sol.assign(data).assign_attrs(
+        dx=dx, fragments=sum(len(p) for p in split), whole=min(float(p[0] / p.sum()) for p in split),
+        speed=problem.speed,
+        energy_change=float((total[-1] - total[0]) / total[0])), result

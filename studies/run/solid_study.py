@@ -13,16 +13,21 @@ from studies.io.errors import InputError
 from studies.io.solution import write_netcdf
 from studies.report import solid as report
 from studies.run.resume import run_cases
-from studies.run.solid import run_piston, run_plate
+from studies.run.solid import run_piston, run_plate, run_rings
 
 # n across the 1 cm bar: the precursor's plateau between the waves is some 1.3 mm at
 # t_end, 13 spacings at n = 100 and 420 at 3200
 # t_end; the plate's n across its thickness, 6 to 12 (some 450 to 2800 particles; 12 takes
 # some 7 minutes on two cores)
-PLAN = {"piston-1d": (100, 200, 400, 800, 1600, 3200), "piston-2d": (200, 400, 800), "plate-2d": (6, 8, 10, 12)}
+# some 7 minutes on two cores); the rings' n across a ring's width, with Monaghan's
+# artificial stress and without it
+PLAN = {"piston-1d": (100, 200, 400, 800, 1600, 3200), "piston-2d": (200, 400, 800), "plate-2d": (6, 8, 10, 12),
+        "rings-2d": (10, 14), "rings-2d-plain": (10,)}
 PISTON = ("U1_error", "U2_error", "sigma1_error", "sigma2_error", "L1_sigma")
 PLATE = ("period", "period_ratio", "decay")
-METRICS = ("n_particles", "steps", "wall_s") + PISTON + PLATE
+RINGS = ("rebound", "fragments", "whole", "energy_change")
+METRICS = ("n_particles", "steps", "wall_s") + PISTON + PLATE + RINGS
+MEASURES = {"piston": PISTON, "plate": PLATE, "rings": RINGS}
 
 
 def run(out, plan=PLAN, backend="auto", stream=print):
@@ -33,7 +38,7 @@ def run(out, plan=PLAN, backend="auto", stream=print):
 
     def run_one(key):
         problem, method = scenes.method_for(key[0], {"n": key[1]})
-        runner = run_plate if problem.kind == "plate" else run_piston
+        runner = {"plate": run_plate, "rings": run_rings, "piston": run_piston}[problem.kind]
         return runner(problem, method, backend=backend)[0]
 
     solutions = run_cases(todo, stream, run_one)
@@ -49,9 +54,10 @@ def summarize(solutions):
     rows = []
     for (name, n), sol in solutions.items():
         row = dict.fromkeys(METRICS, np.nan)
-        problem = problems.load(name)
-        e = report.plate_measures(sol) if problem.kind == "plate" else report.piston_measures(sol, problem)
-        row.update({k: e[k] for k in (PLATE if problem.kind == "plate" else PISTON)})
+        problem = scenes.method_for(name)[0]
+        e = {"plate": lambda: report.plate_measures(sol), "rings": lambda: report.rings_measures(sol),
+             "piston": lambda: report.piston_measures(sol, problem)}[problem.kind]()
+        row.update({k: e[k] for k in MEASURES[problem.kind]})
         row.update(n_particles=sol.attrs["n_fluid"], steps=sol.attrs["steps"], wall_s=sol.attrs["wall_s"])
         rows.append(((name, n), row))
     data = {m: ("case", np.array([r[m] for _, r in rows], float)) for m in METRICS}
@@ -72,12 +78,15 @@ def summarize(solutions):
 def markdown(table):
     lines = ["| case | particles | steps | time loop (s) | precursor speed | plastic wave speed | HEL stress | "
              "plateau stress | L1(sigma) / abs(sigma_2) |", "|---|---|---|---|---|---|---|---|---|"]
-    plate = []
+    plate, rings = [], []
     for k, case in enumerate(table["case"].values):
         r = {m: float(table[m].values[k]) for m in METRICS}
         head = f"| {case} | {r['n_particles']:.0f} | {r['steps']:.0f} | {r['wall_s']:.2f} | "
         if np.isfinite(r["period"]):
             plate.append(head + f"{r['period']:.4f} | {r['period_ratio']:.3f} | {r['decay']:.3f} |")
+        elif np.isfinite(r["rebound"]):
+            rings.append(head + f"{r['rebound']:+.3f} | {r['fragments']:.0f} | {r['whole']:.4f} | "
+                         f"{r['energy_change']:+.1%} |")
         elif np.isfinite(r["U1_error"]):
             lines.append(head + f"{r['U1_error']:+.2%} | {r['U2_error']:+.2%} | {r['sigma1_error']:+.2%} | "
                          f"{r['sigma2_error']:+.3%} | {r['L1_sigma']:.2e} |")
@@ -90,21 +99,30 @@ def markdown(table):
                       f"{a['plate_limit']:.4f} s ({a['plate_limit_ratio']:.3f} of the thin-plate "
                       f"{a['plate_thin']:.4f} s, {a['plate_limit'] / a['plate_timoshenko']:.3f} of Timoshenko's "
                       f"{a['plate_timoshenko']:.4f} s), order p = {a['plate_order']:.2f}."]
+    if rings:
+        lines += ["", "| case | particles | steps | time loop (s) | left ring's u at the end / at the start | "
+                  "pieces | least share of a ring in its largest piece | total energy change |",
+                  "|---|---|---|---|---|---|---|---|"] + rings
     return "\n".join(lines) + "\n"
 
 
 def figures(solutions, table, out):
+    ring_runs = {}
     for name in sorted({k[0] for k in solutions}):
         chosen = {f"n = {n}": sol for (s, n), sol in sorted(solutions.items()) if s == name}
-        problem = problems.load(name)
-        if problem.kind == "plate":
+        problem = problems.load(scenes.method_for(name)[0].name)
+        if problem.kind == "rings":
+            ring_runs.update({f"{name}, {label}": sol for label, sol in chosen.items()})
+        elif problem.kind == "plate":
             refs = [("Timoshenko", report.timoshenko(problem))]
             if "plate_limit" in table.attrs:
                 refs.append(("SPH, fitted n -> inf", table.attrs["plate_limit"]))
             report.plate_figure(chosen, problem, out / f"{name}.png", refs)
         else:
             report.piston_figure(chosen, problem, out / f"{name}.png")
-    pistons = table.where(table["scene"] != "plate-2d", drop=True)
+    if ring_runs:
+        report.rings_figure(ring_runs, problems.load("rings-2d"), out / "rings-2d.png")
+    pistons = table.where(table["scene"].str.startswith("piston"), drop=True)
     if pistons.sizes["case"]:
         report.convergence_figure(pistons, out / "piston-convergence.png")
 

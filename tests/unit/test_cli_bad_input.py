@@ -57,6 +57,7 @@ CASES = [
      "energy acts on the energy"),
     (["liquids", "--out", "x", "--n", "1"], "--n = [1]: every count must be >= 2"),
     (["solids", "--out", "x", "--n", "1"], "--n = [1]: every count must be >= 2"),
+    (["run", "plate-2d", "--render", "x.png"], "--render: not for a solid scene (plate-2d)"),
 ]
 
 

@@ -129,3 +129,31 @@ def test_plate_period_converges_toward_thin_plate():
         periods[n] = plate_measures(run_plate(problem, method, backend="cpu")[0])["period"]
     assert timoshenko(problem) < periods[8] < periods[6]
     assert (periods[6] - problem.period) / (periods[8] - problem.period) > (8 / 6) ** 0.7
+
+
+def test_rings_rebound_whole_at_low_resolution():
+    """Five particles across each ring, with artificial stress: the rings part again
+    (measured: the left ring ends at -0.63 of its approach velocity, -0.72 at ten across)
+    and each stays one piece bar a particle or two (99.6%)."""
+    from studies.report.solid import rings_measures
+    from studies.run.solid import run_rings
+    problem, method = scenes.method_for("rings-2d", {"n": 5})
+    e = rings_measures(run_rings(problem, method, backend="cpu")[0])
+    assert e["rebound"] < -0.5, e
+    assert e["whole"] > 0.99, e
+    assert -0.6 < e["energy_change"] < 0.0, e  # viscosity only takes energy away
+
+
+@pytest.mark.slow
+def test_artificial_stress_keeps_the_rings_whole():
+    """Ten across each ring: without artificial stress they stick and tear (measured: 20
+    pieces, the left ring at +0.03 of its approach velocity), with it they rebound whole
+    (-0.72, each ring one piece of 2195 particles and one stray)."""
+    from studies.report.solid import rings_measures
+    from studies.run.solid import run_rings
+    out = {}
+    for name in ("rings-2d", "rings-2d-plain"):
+        problem, method = scenes.method_for(name, {"n": 10})
+        out[name] = rings_measures(run_rings(problem, method, backend="cpu")[0])
+    assert out["rings-2d"]["rebound"] < -0.5 and out["rings-2d"]["whole"] > 0.99, out
+    assert out["rings-2d-plain"]["rebound"] > -0.2 and out["rings-2d-plain"]["fragments"] > 4, out
