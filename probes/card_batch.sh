@@ -7,7 +7,8 @@
 # search against .base and CUDA against its CPU twin on 2D/3D scenes, ~200 s), then 3
 # (Sedov 3D and Noh 2D/3D at the issue's sizes, ~350 s), 5 (the Sedov 3D study, ~270 s),
 # 4 (the radial problems with adaptive h); for the liquids: part 8 (CUDA against the CPU
-# twin, the finest dam breaks and the 3D tank, ~560 s). The 1D performance parts: 0 (the most wanted of
+# twin, the finest dam breaks and the 3D tank, ~560 s); for the solids: part 9 (CUDA
+# against the CPU twin, the plate at 16 to 32 across, ~560 s). The 1D performance parts: 0 (the most wanted of
 # 1 and 2 in ~350 s), 1 (CUDA against the CPU twin, the step split; SPLIT_N=1e7 shortens
 # it), 2 (the grid loop and its candidates, ncu, classic Sod).
 # Copies that go along, made beforehand and named in the run's carry with ".whl" (the
@@ -134,6 +135,17 @@ timeout 60 python3 -m probes.radial_runs $OUT/rows --keep 1000 sedov-3d:64 noh-3
 ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosity-switch,artificial-conductivity,adaptive-h --set eta=1.2 --tag adaptive"
 (time timeout 300 python3 -m probes.radial_runs $OUT/levels --keep 12000 $ADAPT noh-3d:40 noh-3d:64 noh-3d:100 noh-3d:128) > $OUT/noh3d_levels.log 2>&1; snap
 (cd .base && PYTHONPATH=/tmp/site:. timeout 90 python3 -m probes.radial_runs $OUT/base --keep 1000 $ADAPT noh-3d:40) > $OUT/base.log 2>&1; snap
+;;
+9)
+# solids: CUDA against its CPU twin on the piston (1D, 2D), the plate and the rings, then
+# the plate's period at the resolutions the CPU cannot reach (n = 16, 24, 32 across its
+# thickness, 2,560 to 10,240 particles, some 100,000 to 200,000 steps), each run's
+# Solution with its tip series
+(time timeout 240 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=piston-1d --scene=piston-2d --scene=plate-2d --scene=rings-2d) > $OUT/check.log 2>&1; snap
+for run in plate-2d:16:100 plate-2d:24:100 plate-2d:32:120; do
+  IFS=: read -r scene n limit <<< "$run"
+  timeout $limit python3 -m studies.cli run $scene --n $n --backend cuda --out $OUT/$scene-n$n.nc > $OUT/$scene-n$n.log 2>&1; snap
+done
 ;;
 8)
 # liquids: CUDA against its CPU twin on the tank and dam-break scenes (2D and 3D), then

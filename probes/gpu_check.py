@@ -41,14 +41,16 @@ def _runs(scene, backend, loop, repeats=7):
 def _field_diffs(a, b):
     """max |b - a| / max |a| per field (max |b - a| where a is all zero): v is ~1e-12 in
     still gas, where an element-wise relative difference says nothing."""
-    return {k: float(np.max(np.abs(a[k] - b[k])) / (np.max(np.abs(a[k])) or 1.0)) for k in ("pos", "vel", "rho", "e")}
+    fields = ("pos", "vel", "rho", "e") + (("S", "eps_p") if a["S"].size else ())  # a solid's stress too
+    return {k: float(np.max(np.abs(a[k] - b[k])) / (np.max(np.abs(a[k])) or 1.0)) for k in fields}
 
 
 # the 2D and 3D scenes and problems at sizes whose CPU run takes seconds (sod-3d at 80
 # along x: 10^4 particles, some 900 neighbours each on its dense side)
 SMALLER = {"sod-2d": {"n": 200}, "sod-3d": {"n": 80}, "sedov-2d": {"n": 32}, "sedov-3d": {"n": 16},
            "noh-2d": {"n": 50}, "noh-3d": {"n": 20}, "noh-3d-adaptive": {"n": 20}, "square-pe": {"n": 16}, "gresho": {"n": 32},
-           "hydrostatic-2d": {"n": 20}, "hydrostatic-3d": {"n": 10}, "dam-break-2d": {"n": 20}, "dam-break-2d-buchner": {"n": 40}}
+           "hydrostatic-2d": {"n": 20}, "hydrostatic-3d": {"n": 10}, "dam-break-2d": {"n": 20}, "dam-break-2d-buchner": {"n": 40},
+           "rings-2d": {"n": 5}, "rings-2d-plain": {"n": 5}}
 # catalog problems run with their default method beside the scenes: the planar 2D and 3D
 # tubes and the vortex
 PROBLEMS = ("sod-2d", "sod-3d", "gresho")

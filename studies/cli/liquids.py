@@ -1,5 +1,6 @@
 """`sph-verify liquids --out DIR`: the liquid study (studies.run.liquid_study)."""
 from studies.run import liquid_study
+from studies.run.resume import plan_for
 
 
 def add_parser(sub):
@@ -14,5 +15,5 @@ def add_parser(sub):
 
 
 def _run(args):
-    table = liquid_study.run(args.out, liquid_study.parse_plan(args.n), tuple(args.density), args.backend)
+    table = liquid_study.run(args.out, plan_for(args.n, liquid_study.PLAN), tuple(args.density), args.backend)
     print(liquid_study.markdown(table), end="")

@@ -1,5 +1,6 @@
 """`sph-verify solids --out DIR`: the solid study (studies.run.solid_study)."""
 from studies.run import solid_study
+from studies.run.resume import plan_for
 
 
 def add_parser(sub):
@@ -12,5 +13,5 @@ def add_parser(sub):
 
 
 def _run(args):
-    table = solid_study.run(args.out, solid_study.parse_plan(args.n), args.backend)
+    table = solid_study.run(args.out, plan_for(args.n, solid_study.PLAN), args.backend)
     print(solid_study.markdown(table), end="")

@@ -18,15 +18,14 @@ import math
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.problems.base import Lattice, Problem, no_auto_domain, number, table
-from studies.problems.solid import engine_constants, material
+from studies.problems.base import Lattice, no_auto_domain, number, table
+from studies.problems.solid import Solid, material
 
 PLATE_KEYS = frozenset({"length", "thickness", "clamp", "kl", "vf"})
 
 
 @dataclass(frozen=True, kw_only=True)
-class Plate(Problem):
-    material: dict = field(default_factory=dict)
+class Plate(Solid):
     plate: dict = field(default_factory=dict)  # length, thickness, clamp, kl, vf
 
     kind = "plate"
@@ -51,15 +50,6 @@ class Plate(Problem):
         return "thin-plate period"
 
     @property
-    def c0(self):
-        return math.sqrt(self.material["bulk"] / self.material["rho0"])
-
-    @property
-    def young_poisson(self):
-        k, g = self.material["bulk"], self.material["shear"]
-        return 9.0 * k * g / (3.0 * k + g), (3.0 * k - 2.0 * g) / (2.0 * (3.0 * k + g))
-
-    @property
     def period(self):
         """The thin-plate period 2 pi / omega, omega^2 = E H^2 k^4 / (12 rho0 (1 - nu^2))."""
         young, nu = self.young_poisson
@@ -80,10 +70,6 @@ class Plate(Problem):
     def tip_speed(self):
         return self.plate["vf"] * self.c0
 
-    def initial(self, x):
-        x = np.asarray(x, dtype=np.float64)
-        return np.array([np.full_like(x, self.material["rho0"]), np.zeros_like(x), np.zeros_like(x)])
-
     def velocity(self, pos, v):
         """At rest along x; across it, the mode shape times the tip speed."""
         return np.vstack([np.zeros(pos.shape[1]), self.tip_speed * self.mode(pos[0])])
@@ -91,12 +77,6 @@ class Plate(Problem):
     def exact(self, x, t):
         raise InputError(f"{self.name}: the plate's reference is its period ({self.period:.5g} s), not a "
                          "profile (sph-verify solids measures it)")
-
-    def particle_energy(self, x, e, lattice, method):
-        return np.zeros_like(x)
-
-    def constants(self):
-        return engine_constants(self.material)
 
     def spacing(self, n):
         return self.plate["thickness"] / n

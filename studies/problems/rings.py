@@ -14,15 +14,14 @@ import math
 import numpy as np
 
 from studies.io.errors import InputError
-from studies.problems.base import Lattice, Problem, no_auto_domain, number, table
-from studies.problems.solid import engine_constants, material
+from studies.problems.base import Lattice, no_auto_domain, number, table
+from studies.problems.solid import Solid, material
 
 RING_KEYS = frozenset({"inner", "outer", "centre", "vf"})
 
 
 @dataclass(frozen=True, kw_only=True)
-class Rings(Problem):
-    material: dict = field(default_factory=dict)
+class Rings(Solid):
     rings: dict = field(default_factory=dict)  # inner, outer, centre, vf
 
     kind = "rings"
@@ -45,16 +44,8 @@ class Rings(Problem):
         return "rebound"
 
     @property
-    def c0(self):
-        return math.sqrt(self.material["bulk"] / self.material["rho0"])
-
-    @property
     def speed(self):
         return self.rings["vf"] * self.c0
-
-    def initial(self, x):
-        x = np.asarray(x, dtype=np.float64)
-        return np.array([np.full_like(x, self.material["rho0"]), np.zeros_like(x), np.zeros_like(x)])
 
     def velocity(self, pos, v):
         """Each ring toward the other along x."""
@@ -63,12 +54,6 @@ class Rings(Problem):
     def exact(self, x, t):
         raise InputError(f"{self.name}: the rings have no exact solution; sph-verify solids reports their "
                          "rebound, fragments and energy")
-
-    def particle_energy(self, x, e, lattice, method):
-        return np.zeros_like(x)
-
-    def constants(self):
-        return engine_constants(self.material)
 
     def spacing(self, n):
         return (self.rings["outer"] - self.rings["inner"]) / n

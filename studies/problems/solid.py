@@ -52,8 +52,34 @@ def engine_constants(mat):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Piston(Problem):
+class Solid(Problem):
+    """What the solid kinds share: the material, its bulk sound speed and moduli, a body
+    at rest at rho0 unless a kind moves it, no internal energy (a solid's pressure does
+    not depend on it) and the engine's constants."""
     material: dict = field(default_factory=dict)
+
+    @property
+    def c0(self):
+        return math.sqrt(self.material["bulk"] / self.material["rho0"])
+
+    @property
+    def young_poisson(self):
+        k, g = self.material["bulk"], self.material["shear"]
+        return 9.0 * k * g / (3.0 * k + g), (3.0 * k - 2.0 * g) / (2.0 * (3.0 * k + g))
+
+    def initial(self, x):
+        x = np.asarray(x, dtype=np.float64)
+        return np.array([np.full_like(x, self.material["rho0"]), np.zeros_like(x), np.zeros_like(x)])
+
+    def particle_energy(self, x, e, lattice, method):
+        return np.zeros_like(x)
+
+    def constants(self):
+        return engine_constants(self.material)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Piston(Solid):
     bar: dict = field(default_factory=dict)  # length, speed
 
     kind = "piston"
@@ -80,25 +106,14 @@ class Piston(Problem):
         return "piston"
 
     @property
-    def c0(self):
-        return math.sqrt(self.material["bulk"] / self.material["rho0"])
-
-    @property
     def solution(self):
         from reference.piston import piston
         mat = self.material
         return piston(mat["rho0"], self.c0, mat["shear"], mat["yield"], self.bar["speed"])
 
-    @property
-    def longitudinal(self):
-        """The elastic wave speed sqrt((K + 4 G / 3) / rho0)."""
-        mat = self.material
-        return math.sqrt((mat["bulk"] + 4.0 * mat["shear"] / 3.0) / mat["rho0"])
-
     def initial(self, x):
-        x = np.asarray(x, dtype=np.float64)
-        return np.array([np.full_like(x, self.material["rho0"]), np.full_like(x, -self.bar["speed"]),
-                         np.zeros_like(x)])
+        rho, v, p = super().initial(x)
+        return np.array([rho, v - self.bar["speed"], p])
 
     def exact(self, x, t):
         out = self.solution.profile(x, t)
@@ -106,14 +121,8 @@ class Piston(Problem):
         out["e"] = np.zeros_like(out["rho"])
         return out
 
-    def particle_energy(self, x, e, lattice, method):
-        return np.zeros_like(x)
-
     def spacing(self, n):
         return self.bar["length"] / n
-
-    def constants(self):
-        return engine_constants(self.material)
 
     def lattice(self, method):
         no_auto_domain(method, "")

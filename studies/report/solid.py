@@ -13,6 +13,15 @@ PLATEAU_TARGET = 0.02   # issue 37: the plateau stresses within 2%
 PERIOD_TARGET = 0.03    # issue 37: the plate's period within 3% of the thin-plate value
 
 
+def _save(fig, path):
+    """Write a figure atomically and let it go."""
+    import matplotlib.pyplot as plt
+    from studies.io.atomic import replacing
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+
 def binned(x, q, dx):
     """(centres, means) of q in bins of width dx along x, the empty ones left out."""
     k = np.floor(np.asarray(x) / dx).astype(np.int64)
@@ -70,7 +79,6 @@ def piston_figure(solutions, problem, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from studies.io.atomic import replacing
 
     exact = problem.solution
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
@@ -101,9 +109,7 @@ def piston_figure(solutions, problem, path):
     fig.suptitle(f"{problem.name} at t = {t * 1e6:.2f} us: {problem.bar['speed']:g} m/s piston, "
                  f"HEL {-exact.sigma[1] / 1e9:.3f} GPa, plateau {-exact.sigma[2] / 1e9:.3f} GPa")
     fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    _save(fig, path)
 
 
 def convergence_figure(table, path):
@@ -112,7 +118,6 @@ def convergence_figure(table, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from studies.io.atomic import replacing
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.4))
     for scene in sorted(set(table["scene"].values)):
@@ -135,9 +140,7 @@ def convergence_figure(table, path):
     fig.suptitle("elastic-plastic piston: U1, U2 the precursor's and plastic wave's speeds; sigma1, sigma2 their "
                  "plateaus")
     fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    _save(fig, path)
 
 
 def zero_crossings(t, y):
@@ -168,9 +171,8 @@ def plate_figure(solutions, problem, path, references=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from studies.io.atomic import replacing
 
-    fig, ax = plt.subplots(figsize=(10, 4.6))
+    fig, ax = plt.subplots(figsize=(12.5, 4.6))
     for label, sol in solutions.items():
         e = plate_measures(sol)
         ax.plot(sol["time"].values, sol["tip_y"].values * 1e3, lw=1.3,
@@ -184,13 +186,11 @@ def plate_figure(solutions, problem, path, references=()):
     ax.set_xlabel("t (s)")
     ax.set_ylabel("tip deflection (mm)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(f"{problem.name}: Gray's plate, tip speed {problem.tip_speed:.3f} m/s; n particles across its "
                  f"{problem.plate['thickness']} m")
     fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    _save(fig, path)
 
 
 def timoshenko(problem):
@@ -222,7 +222,6 @@ def rings_figure(solutions, problem, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from studies.io.atomic import replacing
 
     rows = len(solutions)
     views = max(sol.sizes["view"] for sol in solutions.values())
@@ -247,9 +246,7 @@ def rings_figure(solutions, problem, path):
         axes[r, 0].set_ylabel(f"{label}\nu_end / u_0 = {e['rebound']:.2f}\n{e['fragments']} pieces", fontsize=8)
     fig.colorbar(dots, ax=axes, shrink=0.9, label="von Mises (MPa)")
     fig.suptitle(f"{problem.name}: two rings at {problem.speed:.0f} m/s each (0.059 c0)")
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    _save(fig, path)
 
 
 def rings_measures(sol):

@@ -9,7 +9,6 @@ import xarray as xr
 
 from studies import scenes
 from studies.io.atomic import replacing
-from studies.io.errors import InputError
 from studies.io.solution import write_netcdf
 from studies.report import liquid as report
 from studies.run.liquid import run_liquid
@@ -116,12 +115,3 @@ def figures(solutions, out):
         chosen = {f"n = {n}, {density}": sol for (s, n, density), sol in sorted(solutions.items(), key=lambda kv: kv[0][1])
                   if s == name}
         report.figure(chosen, problems.load(name), out / f"{name}.png")
-
-
-def parse_plan(ns):
-    """--n for every scene: a list of counts, or None for the plan's own."""
-    if ns is None:
-        return PLAN
-    if any(n < 2 for n in ns):
-        raise InputError(f"--n = {ns}: every count must be >= 2")
-    return {name: tuple(ns) for name in PLAN}

@@ -5,7 +5,18 @@ import time
 import xarray as xr
 
 from sph.engine import SimulationError
+from studies.io.errors import InputError
 from studies.io.solution import write_netcdf
+
+
+def plan_for(ns, plan):
+    """A study's plan with --n for every scene: `plan` itself where ns is None, else each
+    of its scenes at the counts ns."""
+    if ns is None:
+        return plan
+    if any(n < 2 for n in ns):
+        raise InputError(f"--n = {ns}: every count must be >= 2")
+    return {name: tuple(ns) for name in plan}
 
 
 def run_cases(todo, stream, run_one):

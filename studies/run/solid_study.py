@@ -9,7 +9,6 @@ import xarray as xr
 
 from studies import problems, scenes
 from studies.io.atomic import replacing
-from studies.io.errors import InputError
 from studies.io.solution import write_netcdf
 from studies.report import solid as report
 from studies.run.resume import run_cases
@@ -125,12 +124,3 @@ def figures(solutions, table, out):
     pistons = table.where(table["scene"].str.startswith("piston"), drop=True)
     if pistons.sizes["case"]:
         report.convergence_figure(pistons, out / "piston-convergence.png")
-
-
-def parse_plan(ns):
-    """--n for every scene: a list of counts, or None for the plan's own."""
-    if ns is None:
-        return PLAN
-    if any(n < 2 for n in ns):
-        raise InputError(f"--n = {ns}: every count must be >= 2")
-    return {name: tuple(ns) for name in PLAN}

@@ -131,24 +131,29 @@ def test_plate_period_converges_toward_thin_plate():
     assert (periods[6] - problem.period) / (periods[8] - problem.period) > (8 / 6) ** 0.7
 
 
-def test_rings_rebound_whole_at_low_resolution():
-    """Five particles across each ring, with artificial stress: the rings part again
-    (measured: the left ring ends at -0.63 of its approach velocity, -0.72 at ten across)
-    and each stays one piece bar a particle or two (99.6%)."""
+def test_rings_rebound_with_artificial_stress_and_stick_without():
+    """Five particles across each ring (h = 1.5 dx, Monaghan's epsilon = 0.3, n = 4):
+    with artificial stress the rings part again (measured: the left ring ends at -0.67 of
+    its approach velocity), each one piece; without it they stay stuck together
+    (measured +0.02), the tensile instability holding them. The bounds are the midpoints
+    between a rebound (-1) and sticking (0) and a third of the way from each."""
     from studies.report.solid import rings_measures
     from studies.run.solid import run_rings
-    problem, method = scenes.method_for("rings-2d", {"n": 5})
-    e = rings_measures(run_rings(problem, method, backend="cpu")[0])
-    assert e["rebound"] < -0.5, e
-    assert e["whole"] > 0.99, e
-    assert -0.6 < e["energy_change"] < 0.0, e  # viscosity only takes energy away
+    out = {}
+    for name in ("rings-2d", "rings-2d-plain"):
+        problem, method = scenes.method_for(name, {"n": 5})
+        out[name] = rings_measures(run_rings(problem, method, backend="cpu")[0])
+    e = out["rings-2d"]
+    assert e["rebound"] < -0.5 and e["whole"] > 0.99, out
+    assert -0.6 < e["energy_change"] < 0.0, out  # viscosity only takes energy away
+    assert out["rings-2d-plain"]["rebound"] > -0.33, out
 
 
 @pytest.mark.slow
 def test_artificial_stress_keeps_the_rings_whole():
-    """Ten across each ring: without artificial stress they stick and tear (measured: 20
-    pieces, the left ring at +0.03 of its approach velocity), with it they rebound whole
-    (-0.72, each ring one piece of 2195 particles and one stray)."""
+    """Ten across each ring: without artificial stress they tear and stick (measured: 17
+    pieces, the left ring at -0.14 of its approach velocity), with it they rebound whole
+    (-0.76, each ring one piece)."""
     from studies.report.solid import rings_measures
     from studies.run.solid import run_rings
     out = {}
