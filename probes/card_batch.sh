@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now: part 7 (the levelled search for adaptive h:
-# CUDA against the CPU twin, Noh 3D adaptive at the issue's sizes, the ratio to .base =
-# main before levels, 5e32043, with probes/ copied in; ~560 s); for the 2D/3D work: part 6 (the current
+# writes in $OUT/batch.tgz. Most wanted now: part 8 (the liquids, never run on a card),
+# then part 7's last step alone (its ratio to .base = main before levels, 5e32043, with
+# probes/ copied in: carry .base, which the 64 MiB limit on a call's tree only just
+# allows; parts 7 and 9 otherwise ran on 2026-12-22, docs/performance.md); part 9 (the
+# solids: CUDA against the CPU twin, the plate at 16 to 32 across); for the 2D/3D work: part 6 (the current
 # search against .base and CUDA against its CPU twin on 2D/3D scenes, ~200 s), then 3
 # (Sedov 3D and Noh 2D/3D at the issue's sizes, ~350 s), 5 (the Sedov 3D study, ~270 s),
 # 4 (the radial problems with adaptive h); for the liquids: part 8 (CUDA against the CPU
