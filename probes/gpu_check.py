@@ -41,7 +41,7 @@ def _runs(scene, backend, loop, repeats=7):
 def _field_diffs(a, b):
     """max |b - a| / max |a| per field (max |b - a| where a is all zero): v is ~1e-12 in
     still gas, where an element-wise relative difference says nothing."""
-    fields = ("pos", "vel", "rho", "e") + (("S", "eps_p") if a["S"].size else ())  # a solid's stress too
+    fields = [k for k in ("pos", "vel", "rho", "e", "S", "eps_p") if a[k].size]  # a solid's stress too
     return {k: float(np.max(np.abs(a[k] - b[k])) / (np.max(np.abs(a[k])) or 1.0)) for k in fields}
 
 

@@ -189,13 +189,13 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
         the plastic strain taking each return's increment, so that a step's two add up to
         the stress it removed; then the artificial stress of the new total stress."""
         if plastic:
-            y = strength.yield_stress(s.eps_p[i], s.par[YIELD], s.par[JC_B], s.par[JC_N])
+            y = strength.yield_stress(s.eps_p[0, i], s.par[YIELD], s.par[JC_B], s.par[JC_N])
             factor, deps = strength.radial_return(
                 (s.S[0, i], s.S[1, i], s.S[2, i], s.S[3, i], s.S[4, i], s.S[5, i]), y, s.par[SHEAR])
             if factor < 1.0:
                 for c in range(TENSOR):
                     s.S[c, i] *= factor
-                s.eps_p[i] += deps
+                s.eps_p[0, i] += deps
         if art:
             p = s.p[i]
             rxx, ryy, rxy = strength.artificial_stress(s.S[XX, i] - p, s.S[YY, i] - p if dim > 1 else 0.0,

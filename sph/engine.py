@@ -315,11 +315,11 @@ def initial_state(scene):
         "grid_f": grid_f, "grid_i": grid_i, "ctl": ctl,
         "fail": np.array([S.NO_FAIL, 0], dtype=np.int64), "dalpha": z(n), "dalpha_old": z(n),
         "code": z(n, np.int64),
-        "par": np.array([float(getattr(scene, name)) for name in PAR]),
-        "eps_p": z(n, np.float64)})
-    # a solid's stress tensors; none (0 rows) where the scene has no strength
+        "par": np.array([float(getattr(scene, name)) for name in PAR])})
+    # a solid's stress tensors and plastic strain; none (0 rows) where the scene has no strength
     rows = S.TENSOR if "elastic" in scene.terms else 0
     state.update({name: z((rows, n), np.float64) for name in ("S", "dS", "dS_old", "R")})
+    state["eps_p"] = z((1 if "von-mises" in scene.terms else 0, n), np.float64)
     return {k: state[k] for k in STATE}
 
 

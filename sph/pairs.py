@@ -24,10 +24,14 @@ PAR = ("gamma", "alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta", 
 def make_eos(terms):
     """eos(rho, e, par) -> (p, c): a solid's (stiff-eos), Tait's liquid (tait-eos; with
     no-tension its pressure floored at zero) or the gamma-law gas."""
-    if "stiff-eos" in terms:
+    if "stiff-eos" in terms and "elastic" in terms:
         @numba.njit(inline="always")
         def eos(rho, e, par):
             return strength.stiff(rho, par[RHO0], par[C0], par[SHEAR])
+    elif "stiff-eos" in terms:  # no shear stiffness: the bulk sound speed
+        @numba.njit(inline="always")
+        def eos(rho, e, par):
+            return strength.stiff(rho, par[RHO0], par[C0], 0.0)
     elif "tait-eos" in terms and "no-tension" in terms:
         @numba.njit(inline="always")
         def eos(rho, e, par):

@@ -5,9 +5,10 @@ it; the record type, the list the sort permutes, the batch's per-case slices and
 code that moves carried values from slot to slot all follow from that table, so a new
 field is one line here and one initial value in `engine.initial_state`.
 
-Extents: "vector" (dim, N), "tensor" (a symmetric 3 x 3 tensor, (TENSOR, N), in the
-component order XX, YY, ZZ, XY, XZ, YZ; (0, N) in a scene without strength, so that a gas
-or a liquid carries none), "particle" (N,), "cell" (one per grid cell) and "case" (the
+Extents: "vector" (dim, N), "rows" ((k, N), k fixed by the scene's terms and 0 where it
+has none of them, so that a gas or a liquid carries and sorts nothing for a solid: a
+solid's symmetric 3 x 3 tensors, TENSOR rows in the component order XX, YY, ZZ, XY, XZ,
+YZ, with elastic; its plastic strain, one row, with von-mises), "particle" (N,), "cell" (one per grid cell) and "case" (the
 control, grid and parameter values of one scene: stacked one row a case in a batch).
 Fields the sort does not carry are recomputed from the carried ones after it."""
 from collections import namedtuple
@@ -45,11 +46,11 @@ FIELDS = (
     ("code", "particle", False),
     ("par", "case", False),
     # a solid's deviatoric stress (elastic), its rates, its artificial stress and plastic strain
-    ("S", "tensor", True),
-    ("dS", "tensor", False),
-    ("dS_old", "tensor", True),
-    ("R", "tensor", True),
-    ("eps_p", "particle", True),
+    ("S", "rows", True),
+    ("dS", "rows", False),
+    ("dS_old", "rows", True),
+    ("R", "rows", True),
+    ("eps_p", "rows", True),
 )
 STATE = tuple(name for name, _, _ in FIELDS)
 EXTENT = {name: extent for name, extent, _ in FIELDS}
@@ -91,7 +92,7 @@ def make_move(jit):
     """move(k, i, src, dst): slot k of dst's carried fields takes slot i of src's."""
     lines = []
     for name in PERMUTED:
-        if EXTENT[name] in ("vector", "tensor"):
+        if EXTENT[name] in ("vector", "rows"):
             lines += [f"for d in range(src.{name}.shape[0]):", f"    dst.{name}[d, k] = src.{name}[d, i]"]
         else:
             lines.append(f"dst.{name}[k] = src.{name}[i]")
@@ -101,6 +102,6 @@ def make_move(jit):
 def make_case_view(jit):
     """case_view(s, b, lo, hi, cl, ch): case b of a batch's concatenated record, its
     particles lo:hi, its cells cl:ch and row b of the per-case fields."""
-    index = {"vector": "[:, lo:hi]", "tensor": "[:, lo:hi]", "particle": "[lo:hi]", "cell": "[cl:ch]", "case": "[b]"}
+    index = {"vector": "[:, lo:hi]", "rows": "[:, lo:hi]", "particle": "[lo:hi]", "cell": "[cl:ch]", "case": "[b]"}
     fields = ", ".join(f"s.{name}{index[EXTENT[name]]}" for name in STATE)
     return _generate("case_view", "s, b, lo, hi, cl, ch", [f"return State({fields})"], jit)

@@ -33,9 +33,11 @@ def drifts(scene, state):
 
 
 def solid_fields(state, p, dim, keep):
-    """sigma_xx = -p + S_xx, the deviatoric S_ab of the scene's axes, and eps_p."""
+    """sigma_xx = -p + S_xx, the deviatoric S_ab of the scene's axes, and eps_p (zero
+    without plasticity)."""
     S = state["S"]
-    out = {"sigma_xx": -p + S[XX][keep], "s_xx": S[XX][keep], "eps_p": state["eps_p"][keep]}
+    plastic = state["eps_p"][0][keep] if state["eps_p"].size else np.zeros(int(np.sum(keep)))
+    out = {"sigma_xx": -p + S[XX][keep], "s_xx": S[XX][keep], "eps_p": plastic}
     if dim > 1:
         out.update(sigma_yy=-p + S[YY][keep], s_yy=S[YY][keep], s_xy=S[XY][keep])
     return out

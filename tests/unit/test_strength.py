@@ -114,6 +114,24 @@ def test_artificial_stress_removes_the_tensile_instability():
     assert _stretched(0.3) > 0.9
 
 
+def test_stiff_eos_speed_takes_shear_only_with_elastic():
+    """A bar at rest: with stiff-eos alone the signal speed is the bulk c0 (no shear
+    stiffness, whatever the scene's shear), with elastic the longitudinal
+    sqrt(c0^2 + 4 G / (3 rho)); the compiled loops and the host's EOS agree."""
+    from sph.cpu import CpuBackend
+    pos = ((np.arange(20) + 0.5) / 20)[None]
+    for terms, want in ((("continuity-density", "momentum", "stiff-eos"), 1.0),
+                        (("continuity-density", "momentum", "stiff-eos", "elastic"), math.sqrt(1.0 + 4.0 / 3.0))):
+        scene = Scene(pos=pos, vel=np.zeros_like(pos), rho=np.ones(20), e=np.zeros(20), m=np.full(20, 0.05),
+                      h=np.full(20, 0.1), gamma=7.0, t_end=1.0, domain=(0.0, 1.0), terms=terms, shear=1.0)
+        assert engine.eos_host(scene, scene.rho, scene.e)[1] == pytest.approx(np.full(20, want), rel=1e-15)
+        be = CpuBackend(engine.compiled_bodies(scene), scene.n)
+        be.load(engine.initial_state(scene))
+        be.init()
+        be.run_steps(1)
+        assert be.fetch(("c",))["c"] == pytest.approx(np.full(20, want), rel=1e-12), terms
+
+
 @pytest.mark.parametrize("terms, why", [
     (("continuity-density", "momentum", "elastic"), "elastic is a solid's deviatoric stress"),
     (("continuity-density", "momentum", "stiff-eos", "von-mises"), "von-mises limits"),

@@ -29,8 +29,8 @@ def test_exact_solution_conserves_across_both_waves():
     rho0, c0, shear, y, up = 2790.0, 5330.0, 2.86e10, 2.6e8, 100.0
     s = piston(rho0, c0, shear, y, up)
     (r0, r1, r2), (u0, u1, u2), (p0, p1, p2) = s.rho, s.u, s.sigma
-    assert r0 * s.U1 == pytest.approx(r1 * (s.U1 - u1), rel=1e-12)
-    assert r0 * s.U1 * u1 == pytest.approx(-p1, rel=1e-12)
+    assert r0 * (s.U1 - u0) == pytest.approx(r1 * (s.U1 - u1), rel=1e-12)
+    assert r0 * (s.U1 - u0) * (u1 - u0) == pytest.approx(p0 - p1, rel=1e-12)
     assert r1 * (s.U2 - u1) == pytest.approx(r2 * (s.U2 - u2), rel=1e-12)
     assert r1 * (s.U2 - u1) * (u2 - u1) == pytest.approx(p1 - p2, rel=1e-12)
     assert s.s_xx[2] == -2.0 * y / 3.0
@@ -80,8 +80,8 @@ def test_piston_problem_refuses_bad_input():
 
 
 def test_plate_periods_by_hand():
-    """The plate's thin-plate period is the data file's 0.25406 s
-    (../shared/data/oscillating_plate_gray2001.csv, kL = 1.875); Timoshenko's strip tends
+    """The plate's thin-plate period is 0.25406 s, as computed for Gray's constants with
+    kL = 1.875 beside PySPH's and SPHinXsys' parameters of the problem; Timoshenko's strip tends
     to it when slender (L/H = 100) and, as thick as Gray's (L/H = 10), swings 0.96% slower
     (shear and rotary inertia: where the thin-plate formula is approximate); the mode is
     1 at the tip and 0 at the clamp."""
