@@ -27,7 +27,9 @@ def add_parsers(sub):
     b.set_defaults(func=run)
     bm = sub.add_parser("bench-mesh", help="benchmark the finite-volume solver")
     bm.add_argument("problem", nargs="?", default="sod", help="catalog name or TOML file (default: %(default)s)")
-    bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200], help="mesh sizes (default: 400 3200)")
+    bm.add_argument("--cells", type=int, nargs="+", default=[400, 3200],
+                    help="mesh sizes, cells along x (default: 400 3200)")
+    bm.add_argument("--steps", type=int, help="a 2D/3D mesh: time this many steps, not the run to t_end")
     bm.add_argument("--repeats", type=int, default=5, help="timed runs a case (default: %(default)s)")
     bm.add_argument("--run", nargs="+", default=["cpu"], metavar="RUN",
                     help="cpu, cuda (one block up to 16384 cells), cuda-block, cuda-phases (default: cpu)")
@@ -91,9 +93,11 @@ def run_mesh(args):
         from sph.engine import cuda_available
         if not cuda_available():
             raise InputError(f"run = {args.run!r}: no CUDA GPU is available on this machine")
-    ds = bench_mesh.run(args.problem, cells=tuple(args.cells), repeats=args.repeats, runs=tuple(args.run))
+    ds = bench_mesh.run(args.problem, cells=tuple(args.cells), repeats=args.repeats, runs=tuple(args.run),
+                        steps=args.steps)
     where = ds.attrs["cpu"] + (f", {ds.attrs['device']}" if "device" in ds.attrs else "")
-    print(f"{args.problem} to t_end, {args.repeats} repeats, median time loop, {where}")
+    span = "to t_end" if args.steps is None else f"{args.steps} steps"
+    print(f"{args.problem} {span}, {args.repeats} repeats, median time loop, {where}")
     print(bench_mesh.table(ds))
     if args.out:
         from studies.io.solution import write_netcdf

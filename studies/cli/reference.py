@@ -14,7 +14,8 @@ def add_parsers(sub, output_args):
     ref.add_argument("--solver", choices=("exact", "godunov", "muscl", "pde", "radial"), default="muscl",
                      help="exact Riemann / similarity solution, or a mesh solver; radial: a 2D or 3D blast or "
                           "implosion on shells in r (default: %(default)s)")
-    ref.add_argument("--cells", type=int, default=400, help="mesh cells (default: %(default)s)")
+    ref.add_argument("--cells", type=int, default=400,
+                     help="mesh cells along x; a 2D/3D box has as many along each axis (default: %(default)s)")
     ref.add_argument("--flux", choices=("hllc", "exact"), default="hllc",
                      help="Godunov / MUSCL-Hancock interface flux (default: %(default)s)")
     ref.add_argument("--limiter", choices=("minmod", "vanleer", "mc"), default="mc",

@@ -54,7 +54,10 @@ def positions(solution):
 
 
 def volumes(solution):
-    """V_i of the norm: m / rho for particles, the cell width for cells."""
+    """V_i of the norm: m / rho for particles, the cell width (in 2D and 3D the volume,
+    `V`) for cells."""
+    if "V" in solution:  # a 2D or 3D mesh's cells
+        return solution["V"].values
     if "m" in solution:
         return (solution["m"] / solution["rho"]).values
     return np.full(solution.sizes["x"], float(solution.attrs["dx"]))

@@ -1,11 +1,12 @@
 """Run a reference solver (exact, Godunov, MUSCL-Hancock, py-pde, the radial
-MUSCL-Hancock) on a problem and return a Solution on the cell centres (a radial problem's:
-shells, x the radius)."""
+MUSCL-Hancock) on a problem and return a Solution on the cell centres (a radial problem's
+shells: x the radius; a 2D or 3D mesh's cells: x, y, z)."""
 import time
 
 import numpy as np
 
 from reference import finite_volume, radial
+from studies.run import mesh_nd
 from studies.io.errors import InputError
 from studies.io.solution import make_solution
 
@@ -35,18 +36,20 @@ def radial_initial(problem, cells):
     return w
 
 
-def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, backend="cpu", loop="auto"):
-    """A reference Solution; `backend` cuda runs Godunov / MUSCL-Hancock on the GPU, its
-    time loop in one block or launched per phase (`loop`, as `finite_volume_cuda.solve`)."""
+def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, backend="cpu", loop="auto",
+                  max_steps=None):
+    """A reference Solution; `backend` cuda runs Godunov / MUSCL-Hancock on the GPU, in 1D
+    its time loop in one block or launched per phase (`loop`, as `finite_volume_cuda.solve`).
+    A 2D or 3D problem that fills a box runs on the split mesh (`studies.run.mesh_nd`), there for at most
+    max_steps steps where given (a benchmark's)."""
     if solver not in SOLVERS:
         raise InputError(f"solver = {solver!r}: must be one of {', '.join(SOLVERS)}")
     if solver == "radial" and not (problem.radial and problem.kind in ("sedov", "implosion")):
         raise InputError(f"solver = 'radial': for the 2D and 3D blasts and implosions (cylindrical or spherical), "
                          f"not {problem.name} (kind {problem.kind}, dim = {problem.dim})")
-    if problem.radial and solver not in ("radial", "exact"):
-        # a planar problem in 2D or 3D is the 1D one along x: the 1D solvers serve
-        raise InputError(f"solver = {solver!r}: the mesh solvers are planar 1D, and {problem.name} is radial "
-                         f"in {problem.dim}D (solver = 'radial' solves it in r)")
+    if problem.dim > 1 and solver == "pde":
+        raise InputError(f"solver = 'pde': py-pde solves the 1D problems; {problem.name} is {problem.dim}D "
+                         "(solver = 'muscl' or 'godunov' solve it on a mesh)")
     if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or cells < 2:
         raise InputError(f"cells = {cells!r}: must be an integer >= 2")
     if flux not in finite_volume.FLUXES:
@@ -55,6 +58,10 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, ba
         raise InputError(f"limiter = {limiter!r}: must be one of {', '.join(finite_volume.LIMITERS)}")
     if not 0.0 < cfl <= 1.0:
         raise InputError(f"cfl = {cfl!r}: must be in (0, 1]")
+    if problem.fills_box and solver in ("godunov", "muscl"):  # a planar one is the 1D problem along x
+        if loop != "auto":
+            raise InputError(f"loop = {loop!r}: the 2D and 3D mesh has one GPU time loop")
+        return mesh_nd.run(problem, solver, int(cells), flux, limiter, cfl, backend, max_steps)
     x, dx = cell_centres(problem, int(cells))
     method = {"cells": int(cells)}
     if problem.radial:  # shells from the centre out to the box's edge

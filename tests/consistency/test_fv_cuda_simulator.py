@@ -1,6 +1,6 @@
-"""The finite-volume solver's CUDA kernels reproduce the CPU solver (same bodies):
-under numba's simulator, in a separate process, both loops, to 1e-12 with the same step count; and
-every kernel compiles to PTX for sm_90."""
+"""The finite-volume solvers' CUDA kernels reproduce the CPU solvers (same bodies):
+under numba's simulator, in a separate process, the 1D solver's both loops and the 2D/3D
+split mesh, to 1e-12 with the same step count; and every kernel compiles to PTX for sm_90."""
 
 import numpy as np
 import pytest
@@ -24,6 +24,31 @@ def test_cpu_and_simulated_cuda_agree(differences, case, loop):
     assert diff["steps"][0] == diff["steps"][1] > 0
     assert diff["t"][0] == diff["t"][1]
     assert diff["max_rel_diff"] <= 1e-12
+
+
+@pytest.mark.parametrize("case", ["2d-muscl-hllc", "3d-muscl-exact", "3d-godunov-hllc"])
+def test_split_mesh_cpu_and_simulated_cuda_agree(differences, case):
+    diff = differences[case]
+    assert diff["steps"][0] == diff["steps"][1] > 0
+    assert diff["t"][0] == diff["t"][1]
+    assert diff["max_rel_diff"] <= 1e-12
+
+
+@pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
+def test_split_mesh_kernels_compile_for_sm90(monkeypatch):
+    import types
+    import numba.cuda.dispatcher as dispatcher
+    from reference import finite_volume_nd_cuda as fvc
+    monkeypatch.setattr(dispatcher, "get_current_device", lambda: types.SimpleNamespace(compute_capability=(9, 0)))
+    w, ctl, bad = np.zeros((5, 64)), np.zeros(9), np.zeros(1, np.int64)
+    f, i = typeof(1.0), typeof(1)
+    args = [(typeof(w), f, typeof(ctl)), (f, f, typeof(ctl)),
+            (typeof(w), typeof(w), i, i, i, i, i, i, f, f, typeof(ctl), typeof(bad)), (typeof(ctl), typeof(bad), i)]
+    kernels = fvc._build("muscl", "hllc", "mc")
+    assert len(kernels) == len(args)
+    for kernel, sig in zip(kernels, args):
+        ptx, _ = cuda.compile_ptx(kernel.py_func, sig, cc=(9, 0))
+        assert ".target sm_90" in ptx and ".entry" in ptx
 
 
 @pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a stub under the simulator")
