@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now: part 8 (the liquids, never run on a card),
+# writes in $OUT/batch.tgz. Most wanted now: part 10 (the 2D/3D mesh: agreement, speed,
+# Sedov 3D; then part 7's last step, from .base.tgz); part 8 (the liquids; ran 2026-12-22),
 # then part 7's last step alone (its ratio to .base = main before levels, 5e32043, with
 # probes/ copied in: carry .base, which the 64 MiB limit on a call's tree only just
 # allows; parts 7 and 9 otherwise ran on 2026-12-22, docs/performance.md); part 9 (the
@@ -160,5 +161,26 @@ for run in dam-break-2d:160:90 dam-break-2d-buchner:320:120 hydrostatic-3d:20:90
   timeout $limit python3 -m studies.cli run $scene --n $n --backend cuda --out $OUT/$scene-n$n.nc > $OUT/$scene-n$n.log 2>&1; snap
 done
 ;;
-*) echo "card_batch.sh: part must be 0 to 8, not '$1'" >&2; exit 2 ;;
+10)
+# the 2D/3D split mesh: CUDA against the CPU (bench-mesh's diff column), the 3D rate at
+# 256^3 (the issue's 1e9 cell-updates/s) and 2D at 4096^2 against the copy bandwidth,
+# Sedov 3D's front at 128^3 and 256^3 to t_end, then part 7's last step (.base from
+# .base.tgz: main before levels)
+(time timeout 150 python3 -m studies.cli bench-mesh sedov-3d --cells 64 128 --steps 20 --repeats 3 --run cpu cuda --out $OUT/mesh3d_check.nc) > $OUT/mesh3d_check.log 2>&1; snap
+(time timeout 90 python3 -m studies.cli bench-mesh sedov-3d --cells 256 --steps 30 --repeats 5 --run cuda --out $OUT/mesh3d_256.nc) > $OUT/mesh3d_256.log 2>&1; snap
+(time timeout 90 python3 -m studies.cli bench-mesh isentropic-vortex --cells 1024 4096 --steps 30 --repeats 5 --run cuda --out $OUT/mesh2d.nc) > $OUT/mesh2d.log 2>&1; snap
+(time timeout 60 python3 -m studies.cli reference sedov-3d --cells 128 --backend cuda --out $OUT/sedov3d_128.nc) > $OUT/sedov3d_128.log 2>&1; snap
+(time timeout 90 python3 -m studies.cli reference sedov-3d --cells 256 --backend cuda) > $OUT/sedov3d_256.log 2>&1; snap
+rm -rf .base && tar -xzf .base.tgz
+ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosity-switch,artificial-conductivity,adaptive-h --set eta=1.2 --tag adaptive"
+(time timeout 90 python3 -m probes.radial_runs $OUT/levels --keep 1000 $ADAPT noh-3d:40) > $OUT/levels40.log 2>&1; snap
+(cd .base && time PYTHONPATH=/tmp/site:. timeout 90 python3 -m probes.radial_runs $OUT/base --keep 1000 $ADAPT noh-3d:40) > $OUT/base.log 2>&1; snap
+;;
+11)
+# the mesh study at the issue's sizes on the card (vortex to 512^2, Sedov 2D to 1024^2 and
+# 3D to 256^3, the 2D Riemann problems at 1024^2, Kelvin-Helmholtz 256^2 to 2048^2): its
+# records, summary and figures come back
+(time timeout 500 python3 -m studies.cli meshes --out $OUT/meshes --plan card --backend cuda) > $OUT/meshes.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 11, not '$1'" >&2; exit 2 ;;
 esac

@@ -30,10 +30,10 @@ def make_solver(scheme, flux="hllc", limiter="mc"):
     signal, sweep = make_sweep(scheme, flux, limiter)
 
     @numba.njit(parallel=True)
-    def run(w0, nx, ny, nz, dx, t_end, cfl, g, bc, max_steps):
-        """Advance primitive cell values w0 (5, nx ny nz) to t_end or max_steps. Returns
-        (w, steps, t, bad) with bad = -1 or the index of a cell whose density or
-        pressure went non-positive."""
+    def run(w0, nx, ny, nz, dx, t_end, cfl, g, bc, max_steps, steps0):
+        """Advance primitive cell values w0 (5, nx ny nz) to t_end or max_steps steps,
+        counting steps from steps0. Returns (w, steps, t, bad) with bad = -1 or the index
+        of a cell whose density or pressure went non-positive."""
         count = nx * ny * nz
         a = w0.copy()
         b = w0.copy()
@@ -41,8 +41,8 @@ def make_solver(scheme, flux="hllc", limiter="mc"):
         bad = np.zeros(count, dtype=np.int8)
         axes = 2 if nz == 1 else 3
         t = 0.0
-        steps = 0
-        while t < t_end and steps < max_steps:
+        steps = steps0
+        while t < t_end and steps - steps0 < max_steps:
             for c in numba.prange(count):
                 speeds[c] = signal(c, a, g)
             dt = step_size(speeds.max(), steps, cfl, dx, t_end - t)
@@ -89,12 +89,13 @@ def check_inputs(w0, shape, cfl, boundary):
 
 
 def solve(w0, shape, dx, t_end, gamma, scheme="muscl", flux="hllc", limiter="mc", cfl=0.9, boundary=None,
-          max_steps=None):
+          max_steps=None, steps0=0):
     """Run the split solver on primitive cell values w0 = (rho, vx, vy, vz, p), shape
     (5, N), on a mesh of `shape` = (nx, ny[, nz]) cells of width dx, x fastest;
     boundary: a (lo, hi) pair of names per axis (default: transmissive). Stops at t_end
-    or after max_steps steps. Returns dict(w, steps, t, wall_s, compile_s): wall_s times
-    the time loop alone."""
+    or after max_steps steps. steps0: the steps a run continued here has taken (its
+    start's reduced CFL and its sweeps' order go on from there). Returns dict(w, steps,
+    t, wall_s, compile_s): steps this call took; wall_s times the time loop alone."""
     boundary = boundary or (("transmissive", "transmissive"),) * len(shape)
     (nx, ny, nz), codes = check_inputs(w0, shape, cfl, boundary)
     limit = UNLIMITED if max_steps is None else int(max_steps)
@@ -103,13 +104,13 @@ def solve(w0, shape, dx, t_end, gamma, scheme="muscl", flux="hllc", limiter="mc"
     if key not in _SOLVERS:
         _SOLVERS[key] = make_solver(*key)
         start = time.perf_counter()
-        _SOLVERS[key](np.ascontiguousarray(w0[:, :4]), 2, 2, 1, dx, 1e-30, cfl, gamma, codes, 1)
+        _SOLVERS[key](np.ascontiguousarray(w0[:, :4]), 2, 2, 1, dx, 1e-30, cfl, gamma, codes, 1, 0)
         compile_s = time.perf_counter() - start
     start = time.perf_counter()
     w, steps, t, bad = _SOLVERS[key](np.ascontiguousarray(w0, dtype=np.float64), nx, ny, nz, dx, t_end, cfl, gamma,
-                                     codes, limit)
+                                     codes, limit, int(steps0))
     wall = time.perf_counter() - start
     if bad >= 0:
         raise FloatingPointError(
             f"{scheme}: non-positive density or pressure in cell {bad} at step {steps}, t = {t:.6g}")
-    return {"w": w, "steps": steps, "t": t, "wall_s": wall, "compile_s": compile_s}
+    return {"w": w, "steps": steps - int(steps0), "t": t, "wall_s": wall, "compile_s": compile_s}

@@ -67,7 +67,7 @@ _KERNELS = {}
 
 
 def solve(w0, shape, dx, t_end, gamma, scheme="muscl", flux="hllc", limiter="mc", cfl=0.9, boundary=None,
-          max_steps=None, check_every=32):
+          max_steps=None, steps0=0, check_every=32):
     """As `finite_volume_nd.solve`, on the GPU. Returns dict(w, steps, t, wall_s,
     compile_s): wall_s times the time loop, the copies to and from the card outside it."""
     boundary = boundary or (("transmissive", "transmissive"),) * len(shape)
@@ -78,27 +78,28 @@ def solve(w0, shape, dx, t_end, gamma, scheme="muscl", flux="hllc", limiter="mc"
     if key not in _KERNELS:
         start = time.perf_counter()
         _KERNELS[key] = _build(*key)
-        _run(_KERNELS[key], np.ascontiguousarray(w0[:, :4]), (2, 2, 1), dx, 1e-30, cfl, gamma, codes, 1, 1)
+        _run(_KERNELS[key], np.ascontiguousarray(w0[:, :4]), (2, 2, 1), dx, 1e-30, cfl, gamma, codes, 1, 0, 1)
         compile_s = time.perf_counter() - start
     w, steps, t, bad, wall = _run(_KERNELS[key], np.ascontiguousarray(w0, dtype=np.float64), dims, dx, t_end, cfl,
-                                  gamma, codes, limit, check_every)
+                                  gamma, codes, limit, int(steps0), check_every)
     if bad >= 0:
         raise FloatingPointError(
             f"{scheme}: non-positive density or pressure in cell {bad} at step {steps}, t = {t:.6g}")
-    return {"w": w, "steps": steps, "t": t, "wall_s": wall, "compile_s": compile_s}
+    return {"w": w, "steps": steps - int(steps0), "t": t, "wall_s": wall, "compile_s": compile_s}
 
 
-def _run(kernels, w0, dims, dx, t_end, cfl, g, codes, max_steps, check_every):
+def _run(kernels, w0, dims, dx, t_end, cfl, g, codes, max_steps, steps0, check_every):
     k_signal, k_dt, k_sweep, k_finish = kernels
     nx, ny, nz = dims
     axes = 2 if nz == 1 else 3
     arrays = (cuda.to_device(w0), cuda.device_array_like(w0))
     ctl_host = np.zeros(9)
-    ctl_host[T_END], ctl_host[BAD], ctl_host[MAX_STEPS] = t_end, -1.0, float(max_steps)
+    ctl_host[T_END], ctl_host[BAD] = t_end, -1.0
+    ctl_host[STEPS], ctl_host[MAX_STEPS] = float(steps0), float(steps0 + max_steps)
     ctl = cuda.to_device(ctl_host)
     bad = cuda.to_device(np.array([NO_BAD], dtype=np.int64))
     blocks = math.ceil(w0.shape[1] / THREADS)
-    launched = 0  # the device's step count while it runs: each launch of a done run does nothing
+    launched = steps0  # the device's step count while it runs: each launch of a done run does nothing
     current = 0
     cuda.synchronize()
     start = time.perf_counter()

@@ -24,7 +24,7 @@ def _version():
 
 
 def build_parser():
-    from studies.cli import bench, liquids, reference, render, report, run, seed, solids, study
+    from studies.cli import bench, liquids, meshes, reference, render, report, run, seed, solids, study
     parser = argparse.ArgumentParser(prog="sph-verify", description=__doc__)
     parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -37,6 +37,7 @@ def build_parser():
     bench.add_parsers(sub)
     liquids.add_parser(sub)
     solids.add_parser(sub)
+    meshes.add_parser(sub)
     return parser
 
 

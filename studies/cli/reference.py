@@ -42,9 +42,9 @@ def _scenes(args):
 
 def report_solution(sol, problem, args, label):
     """Print a Solution's L1 errors; draw and write it where the arguments ask."""
-    errs = norms.errors(sol, problem)
     print(f"{problem.name}: {label}, steps={sol.attrs['steps']}, time loop {sol.attrs['wall_s']:.4f} s")
-    print(norms.format_l1(errs, problem.window))
+    if problem.has_exact:
+        print(norms.format_l1(norms.errors(sol, problem), problem.window))
     summary = norms.radial_summary(sol, problem)
     if summary:
         print(summary)
@@ -55,7 +55,10 @@ def report_solution(sol, problem, args, label):
         path = plots.profiles({label: plots.solution_profile(sol, problem)}, problem, sol.attrs["t"],
                               problem.window, args.plot)
         print(f"wrote {path}")
-    if getattr(args, "map", None):
+    if getattr(args, "map", None) and not problem.has_exact:
+        from studies.report import maps
+        print(f"wrote {maps.state_map(sol, problem, args.map)}")
+    elif getattr(args, "map", None):
         from studies.report import maps
         print(f"wrote {maps.field_map(sol, problem, args.map)}")
     if args.out:

@@ -121,11 +121,13 @@ def exact_front(problem, t):
 
 def radial_summary(solution, problem):
     """One line on a 2D or 3D blast's front or an implosion's plateau against the exact
-    values, or None for other problems."""
+    values, or a shear flow's mode amplitude; None for other problems."""
     if problem.kind == "sedov" and problem.dim > 1:
         exact = exact_front(problem, solution.attrs["t"])
         front, peak = blast_front(solution, problem)
         return f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%), peak rho {peak:.4g}"
+    if problem.kind == "kelvin-helmholtz":
+        return f"mode amplitude {problem.mode_amplitude(solution):.4e} (seeded {problem.layers['amplitude']:g})"
     if problem.kind == "implosion":
         from studies.problems.implosion import post_shock_density
         exact = post_shock_density(problem.gamma, problem.dim, problem.stream["rho0"])

@@ -15,16 +15,18 @@ from studies.problems.isentropic import IsentropicVortex
 from studies.problems.liquid import Liquid
 from studies.problems.piecewise import Piecewise
 from studies.problems.plate import Plate
+from studies.problems.quadrants import Quadrants
 from studies.problems.riemann import Riemann
 from studies.problems.rings import Rings
 from studies.problems.sedov import Sedov
+from studies.problems.shear import Shear
 from studies.problems.solid import Piston
 from studies.problems.square import Square
 from studies.problems.vortex import Vortex
 
 CATALOG = Path(__file__).parent
 KINDS = {kind.kind: kind for kind in (Riemann, DensityWave, Piecewise, Sedov, Implosion, Vortex, Square, IsentropicVortex,
-                                         Liquid, Piston, Plate, Rings)}
+                                         Liquid, Piston, Plate, Rings, Quadrants, Shear)}
 
 
 def parse(data, name="<problem>"):

@@ -180,6 +180,7 @@ class Problem:
         """The engine constants of the physics besides gamma (sph.engine.Scene: rho0, c0, g)."""
         return {}
 
+    has_exact = True  # whether `exact` gives the reference (else a mesh run is the reference)
     radial = False  # whether the reference depends on the distance from the origin, not x
     fills_box = False  # whether its particles fill a box (box_lattice): lattice = "close-packed" or "glass"
 

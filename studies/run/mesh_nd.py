@@ -11,6 +11,7 @@ import numpy as np
 
 from studies.io.errors import InputError
 from studies.io.solution import make_solution
+from studies.problems import shear as shear_series
 
 
 def cells_of(problem, cells):
@@ -42,7 +43,9 @@ def initial_state(problem, pos, dx):
 
 
 def run(problem, scheme, cells, flux, limiter, cfl, backend, max_steps=None):
-    """The Solution of `scheme` on the problem's mesh at t_end (or after max_steps)."""
+    """The Solution of `scheme` on the problem's mesh at t_end (or after max_steps); a
+    shear flow's carries its mode amplitude every SERIES_EVERY (`mode_amplitude`, on
+    `series_t`), the run continued from each sample to the next."""
     if not problem.fills_box or problem.constants():
         raise InputError(f"problem = {problem.name!r}: the 2D/3D mesh is for a gamma-law gas filling a box, "
                          f"not a {problem.kind} problem")
@@ -53,16 +56,31 @@ def run(problem, scheme, cells, flux, limiter, cfl, backend, max_steps=None):
     else:
         raise InputError(f"backend = {backend!r}: the mesh solvers run on cpu or cuda")
     pos, shape, dx, boundary = cells_of(problem, cells)
-    w0 = initial_state(problem, pos, dx)
-    result = fv.solve(w0, shape, dx, problem.t_end, problem.gamma, scheme=scheme, flux=flux, limiter=limiter,
-                      cfl=cfl, boundary=boundary, max_steps=max_steps)
-    w, g = result["w"], problem.gamma
-    fields = {"rho": w[0], "v": w[1], "p": w[4], "e": w[4] / ((g - 1.0) * w[0]), "V": np.full(w.shape[1], dx**problem.dim)}
+    w = initial_state(problem, pos, dx)
+    vol = np.full(w.shape[1], dx**problem.dim)
+    shear = problem.kind == "kelvin-helmholtz" and max_steps is None
+    every = shear_series.SERIES_EVERY if shear else problem.t_end
+    t, steps, wall, compile_s = 0.0, 0, 0.0, 0.0
+    series = [(0.0, shear_series.amplitude_of(pos[0], pos[1], w[2], vol))] if shear else []
+    while t < problem.t_end * (1.0 - 1e-12) and (max_steps is None or steps < max_steps):
+        target = min(t + every, problem.t_end)
+        result = fv.solve(w, shape, dx, target - t, problem.gamma, scheme=scheme, flux=flux, limiter=limiter,
+                          cfl=cfl, boundary=boundary, max_steps=max_steps, steps0=steps)
+        w, t, steps = result["w"], target if max_steps is None else t + result["t"], steps + result["steps"]
+        wall, compile_s = wall + result["wall_s"], compile_s + result["compile_s"]
+        if shear:
+            series.append((t, shear_series.amplitude_of(pos[0], pos[1], w[2], vol)))
+    g = problem.gamma
+    fields = {"rho": w[0], "v": w[1], "p": w[4], "e": w[4] / ((g - 1.0) * w[0]), "V": vol}
     for k, axis in enumerate("yz"[:problem.dim - 1], start=1):
         fields[axis], fields[f"v{axis}"] = pos[k], w[1 + k]
     method = {"cells": int(cells), "shape": list(shape), "scheme": scheme, "flux": flux, "cfl": cfl,
               "backend": backend, "split": "alternating x-y-z / z-y-x"}
     if scheme == "muscl":
         method["limiter"] = limiter
-    return make_solution(pos[0], fields, t=result["t"], solver=scheme, method=method, wall_s=result["wall_s"],
-                         steps=result["steps"], problem=problem.name, dx=dx, compile_s=result["compile_s"])
+    sol = make_solution(pos[0], fields, t=t, solver=scheme, method=method, wall_s=wall, steps=steps,
+                        problem=problem.name, dx=dx, compile_s=compile_s)
+    if series:
+        times, amplitude = np.array(series).T
+        sol = sol.assign(mode_amplitude=("series_t", amplitude)).assign_coords(series_t=times)
+    return sol
