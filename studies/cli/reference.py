@@ -23,6 +23,7 @@ def add_parsers(sub, output_args):
     ref.add_argument("--cfl", type=float, default=0.9, help="mesh CFL number (default: %(default)s)")
     ref.add_argument("--backend", choices=("cpu", "cuda"), default="cpu",
                      help="where Godunov / MUSCL-Hancock run (default: %(default)s)")
+    ref.add_argument("--map", metavar="PNG", help="a 2D/3D mesh: its density and pressure over the plane")
     output_args(ref)
     ref.set_defaults(func=_reference)
 
@@ -72,6 +73,8 @@ def report_solution(sol, problem, args, label):
 def _reference(args):
     from studies.run import mesh
     problem = problems.load(args.problem)
+    if args.plot and not problem.has_exact:
+        raise InputError(f"--plot: {problem.name} has no exact solution to draw against; --map draws its fields")
     if args.backend == "cuda":
         from sph.engine import cuda_available
         if not cuda_available():

@@ -28,6 +28,8 @@ class Quadrants(BoxFlow):
         table(data, "quadrants", frozenset(QUADRANTS), ", ".join(QUADRANTS))
         states = {}
         for q in QUADRANTS:
+            if not isinstance(data["quadrants"].get(q), dict):
+                raise InputError(f"quadrants.{q}: missing table with rho, vx, vy, p")
             values = table(data["quadrants"], q, STATE_KEYS, "rho, vx, vy, p")
             states[q] = {k: number(values, k, f"quadrants.{q}.", positive=k in ("rho", "p")) for k in STATE_KEYS}
         centre = data.get("centre")

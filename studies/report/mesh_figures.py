@@ -47,6 +47,7 @@ def sedov_profiles(records, path):
         r = np.linspace(0.0, problem.window[1], 600)
         exact = sedov.sample(r, problem.t_end, b["energy"], b["rho0"], b["p0"], problem.gamma, nu=problem.dim)
         ax.plot(r, exact["rho"], "k--", lw=1.0, label="similarity solution")
+        ax.set_xlim(*problem.window)
         ax.set_xlabel("r")
         ax.set_ylabel("rho, shell mean")
         ax.set_title(f"{name} at t = {problem.t_end:g}")

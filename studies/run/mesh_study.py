@@ -29,9 +29,10 @@ PLANS = {
 }
 
 
-def density_grid(sol, problem):
-    """The density on the cell grid, (ny, nx); in 3D the plane of cells nearest z = 0
-    on its positive side; block-averaged down to at most MAP_CELLS along an axis."""
+def field_grid(sol, problem, field="rho"):
+    """A mesh Solution's field on the cell grid, (ny, nx); in 3D the plane of cells
+    nearest z = 0 on its positive side; block-averaged down to at most MAP_CELLS along
+    an axis."""
     dx, a = float(sol.attrs["dx"]), problem.domain[0]
     index = [np.rint((sol[q].values - a) / dx - 0.5).astype(int) for q in "xyz"[:problem.dim]]
     keep = np.ones(sol.sizes["x"], bool)
@@ -39,7 +40,7 @@ def density_grid(sol, problem):
         keep = index[2] == int(np.rint(-a / dx))
     n = int(index[0].max()) + 1
     grid = np.empty((n, n))
-    grid[index[1][keep], index[0][keep]] = sol["rho"].values[keep]
+    grid[index[1][keep], index[0][keep]] = sol[field].values[keep]
     block = max(1, -(-n // MAP_CELLS))
     while n % block:
         block += 1
@@ -64,7 +65,7 @@ def record(sol, problem, backend):
              "t": float(sol.attrs["t"]), "dim": problem.dim}
     data = {}
     if problem.kind in MAPPED:
-        data["rho_map"] = (("map_y", "map_x"), density_grid(sol, problem).astype(np.float32))
+        data["rho_map"] = (("map_y", "map_x"), field_grid(sol, problem).astype(np.float32))
     if problem.has_exact:
         attrs["l1_rho"] = norms.errors(sol, problem)["L1"]["rho"]
     if problem.kind == "sedov":

@@ -147,3 +147,32 @@ def test_noh_auto_domain_keeps_the_disc_that_reaches_the_window():
     inside = np.hypot(*full.pos) <= radius
     assert auto.n == inside.sum() < 0.9 * full.n and auto.full_domain_particles == full.n
     assert np.array_equal(auto.pos, full.pos[:, inside]) and auto.boundary == "free"
+
+
+KH = {"kind": "kelvin-helmholtz", "dim": 2, "gamma": 5 / 3, "domain": [0.0, 1.0], "t_end": 1.5, "window": [0.0, 1.0],
+      "boundary": "periodic",
+      "layers": {"rho1": 1.0, "rho2": 2.0, "u1": 0.5, "u2": -0.5, "width": 0.025, "p0": 2.5, "amplitude": 0.01}}
+QUADS = {"kind": "riemann-2d", "dim": 2, "gamma": 1.4, "domain": [0.0, 1.0], "t_end": 0.3, "window": [0.0, 1.0],
+         "boundary": "transmissive", "centre": [0.5, 0.5],
+         "quadrants": {q: {"rho": 1.0, "vx": 0.0, "vy": 0.0, "p": 1.0} for q in ("ne", "nw", "sw", "se")}}
+
+
+@pytest.mark.parametrize("base,change,field", [
+    (KH, {"domain": [-0.5, 0.5], "window": [-0.5, 0.5]}, "domain"),
+    (KH, {"boundary": "transmissive"}, "boundary"),
+    (KH, {"layers": {**KH["layers"], "width": 0.0}}, "layers.width"),
+    (QUADS, {"centre": [0.5, 1.5]}, "centre"),
+    (QUADS, {"quadrants": {**QUADS["quadrants"], "ne": {"rho": -1.0, "vx": 0.0, "vy": 0.0, "p": 1.0}}},
+     "quadrants.ne.rho"),
+    (QUADS, {"quadrants": {"ne": QUADS["quadrants"]["ne"]}}, "quadrants.nw"),
+    (QUADS, {"dim": 3}, "dim"),
+])
+def test_bad_mesh_problem_names_the_field(base, change, field):
+    with pytest.raises(InputError, match=field.replace(".", r"\.")):
+        problems.parse({**base, **change})
+
+
+def test_a_problem_without_an_exact_solution_says_where_its_reference_is():
+    problem = problems.load("kelvin-helmholtz")
+    with pytest.raises(InputError, match="no exact solution"):
+        problem.exact_at(np.zeros((2, 3)), 1.0)
