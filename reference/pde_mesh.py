@@ -1,6 +1,7 @@
 """An independent mesh reference for smooth flows, built on py-pde.
 
-The 1D Euler equations in conservative form, dU/dt = -dF(U)/dx, on a py-pde
+The 1D Euler equations in conservative form, dU/dt = -dF(U)/dx (in 2D, in a periodic
+box, dU/dt = -dF/dx - dG/dy: `solve_2d`), on a py-pde
 `CartesianGrid`, with py-pde's compiled gradient operator (second-order central
 differences, its own ghost cells: periodic, or zero-gradient for "transmissive") and
 py-pde's fourth-order Runge-Kutta stepper. It shares no code with `finite_volume`, so
@@ -56,6 +57,76 @@ def _make_euler_pde(gamma, bc):
             return self._rate_function(state)
 
     return Euler1D()
+
+
+def _make_euler_2d(gamma, bc):
+    import numba
+    import pde
+
+    class Euler2D(pde.PDEBase):
+        """dU/dt = -dF/dx - dG/dy for U = (rho, rho vx, rho vy, E)."""
+
+        explicit_time_dependence = False
+
+        def evolution_rate(self, state, t=0.0):
+            rate = state.copy()
+            rate.data[:] = self._rate_function(state)(state.data, t)
+            return rate
+
+        def _rate_function(self, state):
+            grad = state.grid.make_operator("gradient", bc=bc, backend="numba")
+            g = gamma
+
+            @numba.njit
+            def rate(data, t):
+                rho, mx, my, en = data[0], data[1], data[2], data[3]
+                vx, vy = mx / rho, my / rho
+                p = (g - 1.0) * (en - 0.5 * (mx * vx + my * vy))
+                out = np.empty_like(data)
+                out[0] = -grad(mx)[0] - grad(my)[1]
+                out[1] = -grad(mx * vx + p)[0] - grad(mx * vy)[1]
+                out[2] = -grad(my * vx)[0] - grad(my * vy + p)[1]
+                out[3] = -grad(vx * (en + p))[0] - grad(vy * (en + p))[1]
+                return out
+
+            return rate
+
+        def make_evolution_rate(self, state, backend):
+            return self._rate_function(state)
+
+    return Euler2D()
+
+
+def solve_2d(w0, domain, t_end, gamma, cfl=0.4):
+    """The 2D Euler equations in a periodic box domain^2 on py-pde: primitive cell values
+    w0 = (rho, vx, vy, p), shape (4, nx, nx), indexed [x, y]. Returns dict(w, steps, t,
+    wall_s, compile_s), w in the same layout."""
+    import pde
+
+    n = w0.shape[1]
+    if w0.shape != (4, n, n) or n < 2:
+        raise ValueError(f"w0 has shape {w0.shape}: need (4, n, n) with n >= 2")
+    grid = pde.CartesianGrid([list(domain)] * 2, [n, n], periodic=True)
+    rho, vx, vy, p = w0
+    conserved = (rho, rho * vx, rho * vy, p / (gamma - 1.0) + 0.5 * rho * (vx * vx + vy * vy))
+    state = pde.FieldCollection([pde.ScalarField(grid, q) for q in conserved])
+    eq = _make_euler_2d(gamma, "periodic")
+    dx = (domain[1] - domain[0]) / n
+    smax = float(np.max(np.maximum(np.abs(vx), np.abs(vy)) + np.sqrt(gamma * p / rho)))
+    steps = int(np.ceil(t_end / (cfl * dx / smax)))
+    dt = t_end / steps
+    start = time.perf_counter()
+    stepper = pde.solvers.RungeKuttaSolver(eq, backend="numba").make_stepper(state, dt=dt)
+    compile_s = time.perf_counter() - start
+    start = time.perf_counter()
+    t_last = stepper(state, 0.0, t_end)
+    wall = time.perf_counter() - start
+    rho, mx, my, en = state.data
+    vx, vy = mx / rho, my / rho
+    w = np.array([rho, vx, vy, (gamma - 1.0) * (en - 0.5 * (mx * vx + my * vy))])
+    if not np.all(np.isfinite(w)) or np.any(w[0] <= 0.0) or np.any(w[3] <= 0.0):
+        raise FloatingPointError(f"pde: non-positive or non-finite state by t = {t_end:.6g} (2D, {n}^2 cells)")
+    return {"w": w, "steps": steps, "t": float(t_last), "wall_s": wall, "compile_s": compile_s}
 
 
 def solve(w0, domain, t_end, gamma, cfl=0.4, boundary="periodic"):

@@ -47,9 +47,10 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, ba
     if solver == "radial" and not (problem.radial and problem.kind in ("sedov", "implosion")):
         raise InputError(f"solver = 'radial': for the 2D and 3D blasts and implosions (cylindrical or spherical), "
                          f"not {problem.name} (kind {problem.kind}, dim = {problem.dim})")
-    if problem.dim > 1 and solver == "pde":
-        raise InputError(f"solver = 'pde': py-pde solves the 1D problems; {problem.name} is {problem.dim}D "
-                         "(solver = 'muscl' or 'godunov' solve it on a mesh)")
+    if problem.dim > 1 and solver == "pde" and not (problem.dim == 2 and problem.fills_box
+                                                    and problem.boundary == "periodic"):
+        raise InputError(f"solver = 'pde': py-pde solves the 1D problems and 2D ones in a periodic box; "
+                         f"{problem.name} is {problem.dim}D, {problem.boundary} (solver = 'muscl' solves it)")
     if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or cells < 2:
         raise InputError(f"cells = {cells!r}: must be an integer >= 2")
     if flux not in finite_volume.FLUXES:
@@ -58,6 +59,8 @@ def run_reference(problem, solver, cells, flux="hllc", limiter="mc", cfl=0.9, ba
         raise InputError(f"limiter = {limiter!r}: must be one of {', '.join(finite_volume.LIMITERS)}")
     if not 0.0 < cfl <= 1.0:
         raise InputError(f"cfl = {cfl!r}: must be in (0, 1]")
+    if problem.fills_box and solver == "pde":
+        return mesh_nd.run_pde(problem, int(cells), min(cfl, 0.4))
     if problem.fills_box and solver in ("godunov", "muscl"):  # a planar one is the 1D problem along x
         if loop != "auto":
             raise InputError(f"loop = {loop!r}: the 2D and 3D mesh has one GPU time loop")

@@ -42,6 +42,29 @@ def initial_state(problem, pos, dx):
     return w
 
 
+def _solution(problem, pos, w, dx, t, solver, method, result):
+    g = problem.gamma
+    fields = {"rho": w[0], "v": w[1], "p": w[4], "e": w[4] / ((g - 1.0) * w[0]), "V": np.full(w.shape[1], dx**problem.dim)}
+    for k, axis in enumerate("yz"[:problem.dim - 1], start=1):
+        fields[axis], fields[f"v{axis}"] = pos[k], w[1 + k]
+    return make_solution(pos[0], fields, t=t, solver=solver, method=method, wall_s=result["wall_s"],
+                         steps=result["steps"], problem=problem.name, dx=dx, compile_s=result["compile_s"])
+
+
+def run_pde(problem, cells, cfl):
+    """A 2D problem in a periodic box on py-pde (`reference.pde_mesh.solve_2d`): central
+    differences and RK4, for smooth flow."""
+    from reference import pde_mesh
+    pos, _, dx, _ = cells_of(problem, cells)
+    w = initial_state(problem, pos, dx)
+    grid = w[[0, 1, 2, 4]].reshape(4, cells, cells).transpose(0, 2, 1)  # py-pde's [x, y]
+    result = pde_mesh.solve_2d(np.ascontiguousarray(grid), problem.domain, problem.t_end, problem.gamma, cfl=cfl)
+    out = np.zeros_like(w)
+    out[[0, 1, 2, 4]] = result["w"].transpose(0, 2, 1).reshape(4, -1)
+    method = {"cells": cells, "shape": [cells, cells], "cfl": cfl, "scheme": "central differences, RK4 (py-pde)"}
+    return _solution(problem, pos, out, dx, result["t"], "pde", method, result)
+
+
 def run(problem, scheme, cells, flux, limiter, cfl, backend, max_steps=None):
     """The Solution of `scheme` on the problem's mesh at t_end (or after max_steps); a
     shear flow's carries its mode amplitude every SERIES_EVERY (`mode_amplitude`, on
@@ -57,7 +80,7 @@ def run(problem, scheme, cells, flux, limiter, cfl, backend, max_steps=None):
         raise InputError(f"backend = {backend!r}: the mesh solvers run on cpu or cuda")
     pos, shape, dx, boundary = cells_of(problem, cells)
     w = initial_state(problem, pos, dx)
-    vol = np.full(w.shape[1], dx**problem.dim)
+    vol = np.full(w.shape[1], dx**problem.dim)  # the shear flow's measure weighs cells by it
     shear = problem.kind == "kelvin-helmholtz" and max_steps is None
     every = shear_series.SERIES_EVERY if shear else problem.t_end
     t, steps, wall, compile_s = 0.0, 0, 0.0, 0.0
@@ -70,16 +93,11 @@ def run(problem, scheme, cells, flux, limiter, cfl, backend, max_steps=None):
         wall, compile_s = wall + result["wall_s"], compile_s + result["compile_s"]
         if shear:
             series.append((t, shear_series.amplitude_of(pos[0], pos[1], w[2], vol)))
-    g = problem.gamma
-    fields = {"rho": w[0], "v": w[1], "p": w[4], "e": w[4] / ((g - 1.0) * w[0]), "V": vol}
-    for k, axis in enumerate("yz"[:problem.dim - 1], start=1):
-        fields[axis], fields[f"v{axis}"] = pos[k], w[1 + k]
     method = {"cells": int(cells), "shape": list(shape), "scheme": scheme, "flux": flux, "cfl": cfl,
               "backend": backend, "split": "alternating x-y-z / z-y-x"}
     if scheme == "muscl":
         method["limiter"] = limiter
-    sol = make_solution(pos[0], fields, t=t, solver=scheme, method=method, wall_s=wall, steps=steps,
-                        problem=problem.name, dx=dx, compile_s=compile_s)
+    sol = _solution(problem, pos, w, dx, t, scheme, method, {"wall_s": wall, "steps": steps, "compile_s": compile_s})
     if series:
         times, amplitude = np.array(series).T
         sol = sol.assign(mode_amplitude=("series_t", amplitude)).assign_coords(series_t=times)

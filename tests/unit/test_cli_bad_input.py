@@ -12,7 +12,7 @@ CASES = [
     (["reference", "sod", "--cells", "0"], "cells = 0"),
     (["reference", "sod", "--cfl", "-1"], "cfl = -1.0"),
     (["reference", "missing.toml"], "problem = 'missing.toml': no such file"),
-    (["reference", "sedov-2d", "--solver", "pde"], "solver = 'pde': py-pde solves the 1D problems"),
+    (["reference", "sedov-3d", "--solver", "pde"], "solver = 'pde': py-pde solves the 1D problems and 2D ones"),
     (["reference", "sedov-2d", "--cells", "8"], "cells = 8: the blast core"),
     (["bench-mesh", "sod", "--steps", "3"], "steps = 3: a step limit is for the 2D and 3D mesh"),
     (["reference", "kelvin-helmholtz", "--plot", "kh.png"], "--plot: kelvin-helmholtz has no exact solution"),

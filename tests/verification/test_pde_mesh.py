@@ -27,3 +27,15 @@ def test_pde_cannot_serve_at_shocks():
     problem = problems.load("sod")
     with pytest.raises(FloatingPointError, match="pde"):
         mesh.run_reference(problem, "pde", 200)
+
+
+@pytest.mark.slow  # py-pde compiles its stepper anew for every mesh: ~25 s a run
+def test_py_pde_second_order_on_the_isentropic_vortex_and_a_named_failure_at_a_shock():
+    """Central differences and RK4 in a periodic box: second order on the smooth vortex
+    (2.15 from 32^2 to 64^2, 2.00 to 128^2 measured); at Sedov's shock the run stops with
+    a named FloatingPointError, as in 1D."""
+    vortex = problems.load("isentropic-vortex")
+    errs = [norms.errors(mesh.run_reference(vortex, "pde", n), vortex)["L1"]["rho"] for n in (32, 64)]
+    assert np.log2(errs[0] / errs[1]) >= 1.9, errs
+    with pytest.raises(FloatingPointError, match="pde: non-positive or non-finite state"):
+        mesh.run_reference(problems.load("sedov-2d"), "pde", 32)
