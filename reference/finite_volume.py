@@ -71,19 +71,23 @@ def _fill_ghosts(w, n, lo, hi):
             w[1, NG + n + k] = -w[1, NG + n + k]
 
 
-def make_bodies(scheme, flux="hllc", limiter="mc"):
-    """The per-index pieces of one step, as numba functions shared by the CPU loop below
-    and the CUDA backend (`reference.finite_volume_cuda`): the signal speed of cell i,
-    the half-step-evolved face values of cell k (k = 0 is the ghost left of the first
-    cell), the flux through face f, and the conservative update of cell k."""
+def pieces(scheme, flux, limiter):
+    """The checked (interface flux, slope limiter) of a scheme: Godunov's slope is zero."""
     if scheme not in SCHEMES:
         raise ValueError(f"scheme = {scheme!r}: must be one of {', '.join(SCHEMES)}")
     if flux not in FLUXES:
         raise ValueError(f"flux = {flux!r}: must be one of {', '.join(FLUXES)}")
     if limiter not in LIMITERS:
         raise ValueError(f"limiter = {limiter!r}: must be one of {', '.join(LIMITERS)}")
-    riemann = FLUXES[flux]
-    slope = LIMITERS[limiter] if scheme == "muscl" else _zero_slope
+    return FLUXES[flux], LIMITERS[limiter] if scheme == "muscl" else _zero_slope
+
+
+def make_bodies(scheme, flux="hllc", limiter="mc"):
+    """The per-index pieces of one step, as numba functions shared by the CPU loop below
+    and the CUDA backend (`reference.finite_volume_cuda`): the signal speed of cell i,
+    the half-step-evolved face values of cell k (k = 0 is the ghost left of the first
+    cell), the flux through face f, and the conservative update of cell k."""
+    riemann, slope = pieces(scheme, flux, limiter)
 
     @numba.njit
     def signal(i, w, g):

@@ -22,50 +22,49 @@ import time
 import numpy as np
 
 
-def _make_euler_pde(gamma, bc):
+def _rate_1d(grad, g):
     import numba
-    import pde
 
-    class Euler1D(pde.PDEBase):
+    @numba.njit
+    def rate(data, t):
         """dU/dt = -dF/dx for U = (rho, rho v, E)."""
+        rho, mom, en = data[0], data[1], data[2]
+        v = mom / rho
+        p = (g - 1.0) * (en - 0.5 * mom * v)
+        out = np.empty_like(data)
+        out[0] = -grad(mom)[0]
+        out[1] = -grad(mom * v + p)[0]
+        out[2] = -grad(v * (en + p))[0]
+        return out
 
-        explicit_time_dependence = False
-
-        def evolution_rate(self, state, t=0.0):
-            rate = state.copy()
-            rate.data[:] = self._rate_function(state)(state.data, t)
-            return rate
-
-        def _rate_function(self, state):
-            grad = state.grid.make_operator("gradient", bc=bc, backend="numba")
-            g = gamma
-
-            @numba.njit
-            def rate(data, t):
-                rho, mom, en = data[0], data[1], data[2]
-                v = mom / rho
-                p = (g - 1.0) * (en - 0.5 * mom * v)
-                out = np.empty_like(data)
-                out[0] = -grad(mom)[0]
-                out[1] = -grad(mom * v + p)[0]
-                out[2] = -grad(v * (en + p))[0]
-                return out
-
-            return rate
-
-        def make_evolution_rate(self, state, backend):
-            return self._rate_function(state)
-
-    return Euler1D()
+    return rate
 
 
-def _make_euler_2d(gamma, bc):
+def _rate_2d(grad, g):
     import numba
+
+    @numba.njit
+    def rate(data, t):
+        """dU/dt = -dF/dx - dG/dy for U = (rho, rho vx, rho vy, E)."""
+        rho, mx, my, en = data[0], data[1], data[2], data[3]
+        vx, vy = mx / rho, my / rho
+        p = (g - 1.0) * (en - 0.5 * (mx * vx + my * vy))
+        out = np.empty_like(data)
+        out[0] = -grad(mx)[0] - grad(my)[1]
+        out[1] = -grad(mx * vx + p)[0] - grad(mx * vy)[1]
+        out[2] = -grad(my * vx)[0] - grad(my * vy + p)[1]
+        out[3] = -grad(vx * (en + p))[0] - grad(vy * (en + p))[1]
+        return out
+
+    return rate
+
+
+def _make_euler_pde(gamma, bc, make_rate):
+    """The Euler equations as a py-pde PDE whose compiled rate `make_rate(grad, gamma)`
+    builds from py-pde's gradient operator."""
     import pde
 
-    class Euler2D(pde.PDEBase):
-        """dU/dt = -dF/dx - dG/dy for U = (rho, rho vx, rho vy, E)."""
-
+    class Euler(pde.PDEBase):
         explicit_time_dependence = False
 
         def evolution_rate(self, state, t=0.0):
@@ -74,27 +73,12 @@ def _make_euler_2d(gamma, bc):
             return rate
 
         def _rate_function(self, state):
-            grad = state.grid.make_operator("gradient", bc=bc, backend="numba")
-            g = gamma
-
-            @numba.njit
-            def rate(data, t):
-                rho, mx, my, en = data[0], data[1], data[2], data[3]
-                vx, vy = mx / rho, my / rho
-                p = (g - 1.0) * (en - 0.5 * (mx * vx + my * vy))
-                out = np.empty_like(data)
-                out[0] = -grad(mx)[0] - grad(my)[1]
-                out[1] = -grad(mx * vx + p)[0] - grad(mx * vy)[1]
-                out[2] = -grad(my * vx)[0] - grad(my * vy + p)[1]
-                out[3] = -grad(vx * (en + p))[0] - grad(vy * (en + p))[1]
-                return out
-
-            return rate
+            return make_rate(state.grid.make_operator("gradient", bc=bc, backend="numba"), gamma)
 
         def make_evolution_rate(self, state, backend):
             return self._rate_function(state)
 
-    return Euler2D()
+    return Euler()
 
 
 def solve_2d(w0, domain, t_end, gamma, cfl=0.4):
@@ -110,7 +94,7 @@ def solve_2d(w0, domain, t_end, gamma, cfl=0.4):
     rho, vx, vy, p = w0
     conserved = (rho, rho * vx, rho * vy, p / (gamma - 1.0) + 0.5 * rho * (vx * vx + vy * vy))
     state = pde.FieldCollection([pde.ScalarField(grid, q) for q in conserved])
-    eq = _make_euler_2d(gamma, "periodic")
+    eq = _make_euler_pde(gamma, "periodic", _rate_2d)
     dx = (domain[1] - domain[0]) / n
     smax = float(np.max(np.maximum(np.abs(vx), np.abs(vy)) + np.sqrt(gamma * p / rho)))
     steps = int(np.ceil(t_end / (cfl * dx / smax)))
@@ -146,7 +130,7 @@ def solve(w0, domain, t_end, gamma, cfl=0.4, boundary="periodic"):
     rho, v, p = w0
     fields = [pde.ScalarField(grid, q) for q in (rho, rho * v, p / (gamma - 1.0) + 0.5 * rho * v * v)]
     state = pde.FieldCollection(fields)
-    eq = _make_euler_pde(gamma, bc)
+    eq = _make_euler_pde(gamma, bc, _rate_1d)
     dx = (domain[1] - domain[0]) / n
     smax = float(np.max(np.abs(v) + np.sqrt(gamma * p / rho)))
     steps = int(np.ceil(t_end / (cfl * dx / smax)))

@@ -18,8 +18,7 @@ import math
 
 import numba
 
-from reference.finite_volume import LIMITERS, SCHEMES, _zero_slope
-from reference.fluxes import FLUXES
+from reference.finite_volume import pieces
 
 VARS = 5  # rho, vx, vy, vz, p
 
@@ -72,14 +71,7 @@ def make_sweep(scheme, flux="hllc", limiter="mc"):
     """(signal, sweep) for one scheme, flux and limiter: the cell's largest signal speed
     over the axes, and one cell's update along an axis (True where its density or
     pressure went non-positive)."""
-    if scheme not in SCHEMES:
-        raise ValueError(f"scheme = {scheme!r}: must be one of {', '.join(SCHEMES)}")
-    if flux not in FLUXES:
-        raise ValueError(f"flux = {flux!r}: must be one of {', '.join(FLUXES)}")
-    if limiter not in LIMITERS:
-        raise ValueError(f"limiter = {limiter!r}: must be one of {', '.join(LIMITERS)}")
-    riemann = FLUXES[flux]
-    slope = LIMITERS[limiter] if scheme == "muscl" else _zero_slope
+    riemann, slope = pieces(scheme, flux, limiter)
 
     @numba.njit
     def faces(a, b, c, half, g):
