@@ -8,7 +8,7 @@ from studies.io.atomic import check_writable
 from studies.io.errors import InputError
 
 # the arguments that name something the command writes
-OUTPUTS = ("out", "plot", "animate", "map", "render")
+OUTPUTS = ("out", "plot", "animate", "map", "render", "image")
 
 
 def _output_args(parser):

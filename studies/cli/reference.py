@@ -24,6 +24,7 @@ def add_parsers(sub, output_args):
     ref.add_argument("--backend", choices=("cpu", "cuda"), default="cpu",
                      help="where Godunov / MUSCL-Hancock run (default: %(default)s)")
     ref.add_argument("--map", metavar="PNG", help="a 2D/3D mesh: its density and pressure over the plane")
+    ref.add_argument("--image", metavar="VTI", help="a 2D/3D mesh: its cells as VTK image data for ParaView")
     output_args(ref)
     ref.set_defaults(func=_reference)
 
@@ -65,6 +66,9 @@ def report_solution(sol, problem, args, label):
     if args.out:
         from studies.io.solution import write_netcdf
         print(f"wrote {write_netcdf(sol, args.out)}")
+    if getattr(args, "image", None):
+        from studies.io.image_data import write_vti
+        print(f"wrote {write_vti(sol, args.image)}")
     if getattr(args, "render", None):
         from studies.cli.render import draw
         return draw(sol, problem, "rho", args.render)
@@ -73,6 +77,9 @@ def report_solution(sol, problem, args, label):
 def _reference(args):
     from studies.run import mesh
     problem = problems.load(args.problem)
+    if (args.map or args.image) and not problem.fills_box:
+        raise InputError(f"--{'map' if args.map else 'image'}: for a 2D/3D problem on the mesh; {problem.name} "
+                         "is solved in 1D")
     if args.plot and not problem.has_exact:
         raise InputError(f"--plot: {problem.name} has no exact solution to draw against; --map draws its fields")
     if args.backend == "cuda":

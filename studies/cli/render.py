@@ -11,6 +11,8 @@ def add_parser(sub):
     rp.add_argument("run", help="a run's Solution (netCDF, sph-verify run --out)")
     rp.add_argument("--field", default="rho", help="rho, p, e, speed, v, vy, vz, h or m (default: %(default)s)")
     rp.add_argument("--out", help="the PNG (default: beside the run, NAME_FIELD.png)")
+    rp.add_argument("--beside", metavar="REF.nc", help="draw this reference of the same problem and time (a mesh "
+                    "run: sph-verify reference --out) beside the run, on one colour scale")
     rp.set_defaults(func=_render)
 
 
@@ -45,4 +47,13 @@ def draw(sol, problem, field, out):
 def _render(args):
     sol, problem = open_run(args.run)
     out = args.out or str(Path(args.run).with_name(f"{Path(args.run).stem}_{args.field}.png"))
-    return draw(sol, problem, args.field, out)
+    if not args.beside:
+        return draw(sol, problem, args.field, out)
+    from studies.report import render
+    reference, _ = open_run(args.beside)
+    try:
+        print(f"wrote {render.beside(sol, reference, problem, out, args.field)}")
+    except render.Unavailable as err:
+        print(f"sph-verify: cannot render: {err}", file=sys.stderr)
+        return 1
+    return 0

@@ -62,6 +62,36 @@ def render(sol, problem, path, field="rho"):
     return draw(pos, values, spacing, float(sol.attrs["t"]), problem, LABELS[field], path, limits)
 
 
+def beside(sol, reference, problem, path, field="rho"):
+    """A run and its reference (a mesh Solution, or another run) of the same problem at the
+    same time, side by side on one colour scale (the two's range together), into the PNG
+    `path`. A mesh's cells are drawn as its particles are, each as wide as a cell."""
+    if abs(float(sol.attrs["t"]) - float(reference.attrs["t"])) > 1e-9 * max(1.0, abs(float(sol.attrs["t"]))):
+        raise InputError(f"beside: the run is at t = {sol.attrs['t']:g}, its reference at "
+                         f"t = {reference.attrs['t']:g}; they must be at the same time")
+    if reference.attrs.get("problem") != sol.attrs.get("problem"):
+        raise InputError(f"beside: the run is of {sol.attrs.get('problem')!r}, the reference of "
+                         f"{reference.attrs.get('problem')!r}")
+    runs = [(positions(s), field_values(s, field), volumes(s)) for s in (sol, reference)]
+    if runs[0][0].shape[0] != runs[1][0].shape[0] or runs[0][0].shape[0] == 1:
+        raise InputError("beside: needs two 2D or two 3D Solutions")
+    dim = runs[0][0].shape[0]
+    limits = (min(float(v.min()) for _, v, _ in runs), max(float(v.max()) for _, v, _ in runs))
+    images = [draw(pos, values, vol ** (1.0 / dim), float(sol.attrs["t"]), problem,
+                   f"{LABELS[field]} ({_who(s)})", None, limits) for (pos, values, vol), s in zip(runs, (sol, reference))]
+    from PIL import Image
+    with replacing(path) as tmp:
+        Image.fromarray(np.hstack(images)).save(tmp)
+    return path
+
+
+def _who(sol):
+    """A Solution's solver, in a few words."""
+    if "V" in sol:
+        return f"{sol.attrs['solver']} mesh"
+    return "SPH" if sol.attrs["solver"] not in ("exact",) else "exact"
+
+
 def draw(pos, values, spacing, t, problem, label, path=None, limits=None):
     """Draw particles at pos (dim, N), each `spacing` wide (N,), coloured by values on
     the colour scale `limits` (lo, hi; default: their range) into the PNG `path` (written

@@ -17,6 +17,8 @@ CASES = [
     (["bench-mesh", "sod", "--steps", "3"], "steps = 3: a step limit is for the 2D and 3D mesh"),
     (["reference", "kelvin-helmholtz", "--plot", "kh.png"], "--plot: kelvin-helmholtz has no exact solution"),
     (["meshes", "--out", "m", "--only", "sod"], "only = 'sod': not in the plan"),
+    (["reference", "sod", "--image", "sod.vti"], "--image: for a 2D/3D problem on the mesh"),
+    (["render", "missing.nc", "--beside", "mesh.nc"], "run = 'missing.nc': no such file"),
     (["meshes", "--out", "m", "--cells", "1"], "cells = [1]: every count must be an integer >= 2"),
     (["reference", "sod", "--solver", "radial"], "solver = 'radial': for the 2D and 3D blasts"),
     (["reference", "sedov-3d", "--solver", "radial", "--cells", "8"], "cells = 8: the blast core"),

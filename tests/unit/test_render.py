@@ -9,6 +9,7 @@ import pytest
 from PIL import Image
 
 from studies import problems
+from studies.io.errors import InputError
 from studies.cli import main
 from studies.io.solution import exact_on_lattice, make_solution, write_netcdf
 from studies.report import render, snapshots
@@ -93,3 +94,38 @@ def test_without_pyvista_the_command_says_so_in_one_line(tmp_path, capsys, monke
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "rendering needs pyvista" in err[0] and "pip install" in err[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["blast.nc"]
+
+
+def test_a_run_beside_its_mesh_reference_on_one_colour_scale(tmp_path):
+    """Sedov 2D on the mesh at 32^2 beside the exact solution on a 32^2 lattice, at
+    t_end: two panels, each with the shell's dense ring at the top of the shared scale."""
+    from studies.run import mesh
+    problem = problems.load("sedov-2d")
+    cells = mesh.run_reference(problem, "muscl", 32)
+    exact = exact_on_lattice(problem, 32)
+    img = pixels(render.beside(exact, cells, problem, tmp_path / "beside.png"))
+    h, w, _ = img.shape
+    left, right = counts(img[:, : w // 2]), counts(img[:, w // 2:])
+    assert left["drawn"] > 0.3 and right["drawn"] > 0.3
+    assert left["yellow"] > 50 and right["yellow"] > 50
+    later = exact_on_lattice(problem, 32, t=0.5 * problem.t_end)
+    with pytest.raises(InputError, match="same time"):
+        render.beside(later, cells, problem, tmp_path / "never.png")
+    assert not (tmp_path / "never.png").exists()
+
+
+def test_a_mesh_solution_as_image_data_reads_back_with_its_cells(tmp_path):
+    import pyvista as pv
+    from studies.io.image_data import write_vti
+    from studies.run import mesh
+    problem = problems.load("sedov-3d")
+    sol = mesh.run_reference(problem, "muscl", 16, max_steps=3)
+    grid = pv.read(write_vti(sol, tmp_path / "sedov.vti"))
+    assert grid.dimensions == (17, 17, 17)
+    assert grid.spacing == pytest.approx((1.0 / 16,) * 3)
+    assert set(grid.cell_data.keys()) >= {"rho", "p", "e", "velocity"}
+    centres = grid.cell_centers().points
+    probe = np.argmax(sol["p"].values)
+    at = np.argmin(np.sum((centres - [sol[q].values[probe] for q in "xyz"]) ** 2, axis=1))
+    assert grid.cell_data["p"][at] == sol["p"].values[probe]
+    assert grid.cell_data["velocity"][at][1] == sol["vy"].values[probe]
