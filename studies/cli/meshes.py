@@ -12,6 +12,8 @@ def add_parser(sub):
     ms.add_argument("--only", nargs="+", metavar="PROBLEM", help="run only these problems of the plan")
     ms.add_argument("--cells", type=int, nargs="+", help="cell counts for every problem run (default: the plan's)")
     ms.add_argument("--backend", choices=("cpu", "cuda"), default="cpu", help="(default: %(default)s)")
+    ms.add_argument("--sph", metavar="STUDY.nc", help="an SPH study of one of the plan's problems (sph-verify "
+                    "study --out): its error against cost beside the mesh's, in the summary and a figure")
     ms.set_defaults(func=_run)
 
 
@@ -28,6 +30,24 @@ def _run(args):
         from sph.engine import cuda_available
         if not cuda_available():
             raise InputError("backend = 'cuda': no CUDA GPU is available on this machine")
+    sph = _sph_study(args.sph, plan) if args.sph else None
     records = mesh_study.run(args.out, plan, args.backend)
-    for path in mesh_study.report(args.out, records):
+    for path in mesh_study.report(args.out, records, sph):
         print(f"wrote {path}")
+
+
+def _sph_study(path, plan):
+    from pathlib import Path
+    import xarray as xr
+    if not Path(path).exists():
+        raise InputError(f"sph = {path!r}: no such file")
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            study = ds.load()
+    except (OSError, ValueError) as err:
+        raise InputError(f"sph = {path!r}: not a netCDF dataset ({type(err).__name__})") from None
+    if not {"L1_rho", "wall_s"} <= set(study.data_vars) or "density" not in study.dims:
+        raise InputError(f"sph = {path!r}: not an SPH study over resolution and density (no L1_rho, wall_s)")
+    if study.attrs.get("problem") not in plan:
+        raise InputError(f"sph = {path!r}: its problem {study.attrs.get('problem')!r} is not in the plan")
+    return study

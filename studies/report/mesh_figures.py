@@ -15,7 +15,7 @@ def _runs(records, name):
 
 
 def _where(rec):
-    return "card" if rec.attrs["backend"] == "cuda" else "CPU"
+    return rec.attrs.get("device", "card") if rec.attrs["backend"] == "cuda" else "CPU"
 
 
 def vortex_order(records, path):
@@ -91,8 +91,38 @@ def mode_amplitude(records, path):
     return plots.save(fig, path)
 
 
-def write_all(records, out):
-    """Every figure whose runs are in `records`; returns their paths."""
+def cost_against_error(records, sph, path):
+    """L1(rho) against the time loop's wall time: the mesh's runs of the SPH study's
+    problem beside the SPH study's cases (`sph`: a study dataset with L1_rho and wall_s
+    over resolution and density), each on the device it ran on."""
+    name = sph.attrs["problem"]
+    plt = plots.pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    runs = _runs(records, name)
+    if runs:
+        wall = [rec.attrs["wall_s"] for _, rec in runs]
+        err = [rec.attrs["l1_rho"] for _, rec in runs]
+        ax.loglog(wall, err, "s-", label=f"MUSCL-Hancock mesh ({_where(runs[0][1])})")
+        for (n, _), w, e in zip(runs, wall, err):
+            ax.annotate(f"{n}^{problems.load(name).dim}", (w, e), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    device = sph.attrs.get("devices", sph.attrs.get("backend", ""))
+    for k, density in enumerate(sph["density"].values):
+        cut = sph.sel(solver="sph", density=density)
+        ax.loglog(cut["wall_s"].values, cut["L1_rho"].values, "o-", label=f"SPH, {density} density ({device})")
+        for n, w, e in zip(sph["resolution"].values, cut["wall_s"].values, cut["L1_rho"].values):
+            if k == 0:  # the densities' points nearly coincide: one set of labels
+                ax.annotate(f"{n}^3", (w, e), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set_xlabel("time loop (s)")
+    lo, hi = problems.load(name).window
+    ax.set_ylabel(f"L1(rho) over r in [{lo:g}, {hi:g}] at t_end")
+    ax.set_title(f"{name}: error against cost")
+    ax.legend(fontsize=8)
+    return plots.save(fig, path)
+
+
+def write_all(records, out, sph=None):
+    """Every figure whose runs are in `records` (and with `sph`, an SPH study dataset of
+    one of their problems, the cost against error of both); returns their paths."""
     out = Path(out)
     names = {p for p, _ in records}
     paths = []
@@ -108,4 +138,6 @@ def write_all(records, out):
         counts = sorted(n for p, n in records if p == "kelvin-helmholtz")
         paths.append(density_maps(records, "kelvin-helmholtz", out / "kelvin-helmholtz.png", which=counts[-2:]))
         paths.append(mode_amplitude(records, out / "kelvin-helmholtz-amplitude.png"))
+    if sph is not None:
+        paths.append(cost_against_error(records, sph, out / f"{sph.attrs['problem']}-cost.png"))
     return paths

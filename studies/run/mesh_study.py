@@ -25,7 +25,7 @@ PLANS = {
     # a card: the issue's sizes
     "card": {"isentropic-vortex": (32, 64, 128, 256, 512), "sedov-2d": (256, 512, 1024),
              "sedov-3d": (64, 128, 256), "riemann-2d-3": (1024,), "riemann-2d-6": (1024,),
-             "kelvin-helmholtz": (256, 512, 1024, 2048)},
+             "kelvin-helmholtz": (256, 512, 1024, 2048, 4096)},
 }
 
 
@@ -103,6 +103,9 @@ def run(out, plan, backend="cpu", stream=print):
         start = time.perf_counter()
         problem = problems.load(name)
         rec = record(mesh.run_reference(problem, "muscl", n, backend=backend), problem, backend)
+        if backend == "cuda":
+            from sph.cuda import device_label
+            rec.attrs["device"] = device_label()
         write_netcdf(rec, path)
         records[name, n] = rec
         stream(f"{label}: {rec.attrs['steps']} steps, {time.perf_counter() - start:.0f} s")
@@ -138,7 +141,7 @@ def table(records):
 def markdown(records):
     """summary.md: a table a problem."""
     def where(rec):
-        return "card" if rec.attrs["backend"] == "cuda" else "CPU"
+        return rec.attrs.get("device", "card") if rec.attrs["backend"] == "cuda" else "CPU"
     lines = ["# The 2D/3D mesh: split MUSCL-Hancock (MC limiter, HLLC, CFL 0.9)", ""]
     vortex = sorted((n, r) for (p, n), r in records.items() if p == "isentropic-vortex")
     if vortex:
@@ -183,13 +186,33 @@ def markdown(records):
     return "\n".join(lines)
 
 
-def report(out, records):
-    """meshes.nc, summary.md and the figures in `out`; returns their paths."""
+def report(out, records, sph=None):
+    """meshes.nc, summary.md and the figures in `out` (with `sph`, an SPH study dataset
+    of one of the problems, its cost against error beside the mesh's); returns their paths."""
     from studies.io.atomic import replacing
     from studies.report import mesh_figures
     out = Path(out)
     paths = [write_netcdf(table(records), out / "meshes.nc")]
     with replacing(out / "summary.md") as tmp:
-        Path(tmp).write_text(markdown(records))
+        Path(tmp).write_text(markdown(records) + (cost_markdown(records, sph) if sph is not None else ""))
     paths.append(out / "summary.md")
-    return paths + mesh_figures.write_all(records, out)
+    return paths + mesh_figures.write_all(records, out, sph)
+
+
+def cost_markdown(records, sph):
+    """The SPH study's cases and the mesh's runs of its problem: L1(rho) and time loop."""
+    name = sph.attrs["problem"]
+    device = sph.attrs.get("devices", sph.attrs.get("backend", ""))
+    lines = [f"## {name}: error against cost, SPH beside the mesh", "",
+             "Each on the device it ran on (the SPH study's dataset names its own); the time loop alone.", "",
+             "| solver | resolution | L1(rho) | time loop | where |", "|---|---|---|---|---|"]
+    for n, rec in sorted((n, r) for (p, n), r in records.items() if p == name):
+        where = rec.attrs.get("device", "card") if rec.attrs["backend"] == "cuda" else "CPU"
+        lines.append(f"| MUSCL-Hancock | {n}^{rec.attrs['dim']} | {rec.attrs['l1_rho']:.4f} | "
+                     f"{rec.attrs['wall_s']:.3f} s | {where} |")
+    for density in sph["density"].values:
+        for n in sph["resolution"].values:
+            cut = sph.sel(solver="sph", density=density, resolution=n)
+            lines.append(f"| SPH, {density} density | {n}^3 | {float(cut['L1_rho']):.4f} | "
+                         f"{float(cut['wall_s']):.2f} s | {device} |")
+    return "\n".join(lines + [""])

@@ -18,6 +18,7 @@ CASES = [
     (["reference", "kelvin-helmholtz", "--plot", "kh.png"], "--plot: kelvin-helmholtz has no exact solution"),
     (["meshes", "--out", "m", "--only", "sod"], "only = 'sod': not in the plan"),
     (["reference", "sod", "--image", "sod.vti"], "--image: for a 2D/3D problem on the mesh"),
+    (["meshes", "--out", "m", "--sph", "missing.nc"], "sph = 'missing.nc': no such file"),
     (["render", "missing.nc", "--beside", "mesh.nc"], "run = 'missing.nc': no such file"),
     (["meshes", "--out", "m", "--cells", "1"], "cells = [1]: every count must be an integer >= 2"),
     (["reference", "sod", "--solver", "radial"], "solver = 'radial': for the 2D and 3D blasts"),

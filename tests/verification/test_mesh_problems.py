@@ -63,3 +63,22 @@ def test_mesh_study_writes_its_records_and_resumes(tmp_path, capsys):
     capsys.readouterr()
     assert main(args) == 0
     assert capsys.readouterr().out.count("kept from") == 3
+
+
+def test_mesh_study_sets_an_sph_study_beside_its_runs(tmp_path):
+    """With --sph, the summary and a figure put an SPH study's L1(rho) and time beside
+    the mesh's runs of the same problem."""
+    import xarray as xr
+    from studies.io.solution import write_netcdf
+    dims = ("solver", "resolution", "density")
+    study = xr.Dataset({"L1_rho": (dims, [[[0.2, 0.19], [0.15, 0.14]]]), "wall_s": (dims, [[[1.0, 0.9], [4.0, 3.5]]])},
+                       coords={"solver": ["sph"], "resolution": [16, 32], "density": ["summation", "continuity"]},
+                       attrs={"problem": "sedov-2d", "backend": "cpu"})
+    write_netcdf(study, tmp_path / "study.nc")
+    out = tmp_path / "meshes"
+    assert main(["meshes", "--out", str(out), "--cells", "32", "--only", "sedov-2d", "--sph",
+                 str(tmp_path / "study.nc")]) == 0
+    summary = (out / "summary.md").read_text()
+    assert "sedov-2d: error against cost" in summary
+    assert "| SPH, continuity density | 32^3 | 0.1400 | 3.50 s |" in summary
+    assert (out / "sedov-2d-cost.png").stat().st_size > 0
