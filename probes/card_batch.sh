@@ -182,5 +182,12 @@ ADAPT="--set terms=summation-density,momentum,energy,monaghan-viscosity,viscosit
 # records, summary and figures come back
 (time timeout 500 python3 -m studies.cli meshes --out $OUT/meshes --plan card --backend cuda) > $OUT/meshes.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 11, not '$1'" >&2; exit 2 ;;
+12)
+# Sedov 3D's error against cost, SPH and the mesh on the same card (issue 38, item 4): the
+# SPH study at 48^3-96^3 with continuity density, then the mesh study's Sedov 3D beside it
+sed -e 's/^resolution = .*/resolution = [48, 64, 96]/' -e 's/^density = .*/density = ["continuity"]/' studies/sedov_3d.toml > /tmp/sedov_3d_card.toml
+(time timeout 170 python3 -m studies.cli study /tmp/sedov_3d_card.toml --backend cuda --no-plots --out $OUT/sph) > $OUT/sph.log 2>&1; snap
+(time timeout 100 python3 -m studies.cli meshes --out $OUT/meshes --only sedov-3d --plan card --backend cuda --sph $OUT/sph/sedov_3d_card.nc) > $OUT/meshes.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 12, not '$1'" >&2; exit 2 ;;
 esac
