@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now: part 10 (the 2D/3D mesh: agreement, speed,
-# Sedov 3D; then part 7's last step, from .base.tgz); part 8 (the liquids; ran 2026-12-22),
-# then part 7's last step alone (its ratio to .base = main before levels, 5e32043, with
+# writes in $OUT/batch.tgz. Most wanted now: part 12 (Sedov 3D's error against cost, SPH
+# and the mesh on one card, ~150 s; never run); parts 10 and 11 (the 2D/3D mesh) and 8
+# (the liquids) ran on 2026-12-22, and part 10 took part 7's last step too; earlier:
+# part 7's last step alone (its ratio to .base = main before levels, 5e32043, with
 # probes/ copied in: carry .base, which the 64 MiB limit on a call's tree only just
 # allows; parts 7 and 9 otherwise ran on 2026-12-22, docs/performance.md); part 9 (the
 # solids: CUDA against the CPU twin, the plate at 16 to 32 across); for the 2D/3D work: part 6 (the current
