@@ -59,6 +59,19 @@ def _rate_2d(grad, g):
     return rate
 
 
+def _advance(eq, state, t_end, dt_max):
+    """RK4 on `state` in place to t_end in equal steps of at most dt_max: (steps, t,
+    wall_s of the stepping, compile_s of the stepper)."""
+    import pde
+    steps = int(np.ceil(t_end / dt_max))
+    start = time.perf_counter()
+    stepper = pde.solvers.RungeKuttaSolver(eq, backend="numba").make_stepper(state, dt=t_end / steps)
+    compile_s = time.perf_counter() - start
+    start = time.perf_counter()
+    t_last = stepper(state, 0.0, t_end)
+    return steps, t_last, time.perf_counter() - start, compile_s
+
+
 def _make_euler_pde(gamma, bc, make_rate):
     """The Euler equations as a py-pde PDE whose compiled rate `make_rate(grad, gamma)`
     builds from py-pde's gradient operator."""
@@ -97,14 +110,7 @@ def solve_2d(w0, domain, t_end, gamma, cfl=0.4):
     eq = _make_euler_pde(gamma, "periodic", _rate_2d)
     dx = (domain[1] - domain[0]) / n
     smax = float(np.max(np.maximum(np.abs(vx), np.abs(vy)) + np.sqrt(gamma * p / rho)))
-    steps = int(np.ceil(t_end / (cfl * dx / smax)))
-    dt = t_end / steps
-    start = time.perf_counter()
-    stepper = pde.solvers.RungeKuttaSolver(eq, backend="numba").make_stepper(state, dt=dt)
-    compile_s = time.perf_counter() - start
-    start = time.perf_counter()
-    t_last = stepper(state, 0.0, t_end)
-    wall = time.perf_counter() - start
+    steps, t_last, wall, compile_s = _advance(eq, state, t_end, cfl * dx / smax)
     rho, mx, my, en = state.data
     vx, vy = mx / rho, my / rho
     w = np.array([rho, vx, vy, (gamma - 1.0) * (en - 0.5 * (mx * vx + my * vy))])
@@ -133,14 +139,7 @@ def solve(w0, domain, t_end, gamma, cfl=0.4, boundary="periodic"):
     eq = _make_euler_pde(gamma, bc, _rate_1d)
     dx = (domain[1] - domain[0]) / n
     smax = float(np.max(np.abs(v) + np.sqrt(gamma * p / rho)))
-    steps = int(np.ceil(t_end / (cfl * dx / smax)))
-    dt = t_end / steps
-    start = time.perf_counter()
-    stepper = pde.solvers.RungeKuttaSolver(eq, backend="numba").make_stepper(state, dt=dt)
-    compile_s = time.perf_counter() - start
-    start = time.perf_counter()
-    t_last = stepper(state, 0.0, t_end)
-    wall = time.perf_counter() - start
+    steps, t_last, wall, compile_s = _advance(eq, state, t_end, cfl * dx / smax)
     final = state
     rho, mom, en = final.data
     v = mom / rho

@@ -33,27 +33,23 @@ def open_run(path):
     return sol, problems.load(sol.attrs["problem"])
 
 
-def draw(sol, problem, field, out):
-    """Render, or say in one line why this machine cannot (exit 1)."""
+def draw(sol, problem, field, out, reference=None):
+    """Render (with `reference`, the run beside it), or say in one line why this machine
+    cannot (exit 1)."""
     from studies.report import render
     try:
-        print(f"wrote {render.render(sol, problem, out, field)}")
+        if reference is None:
+            path = render.render(sol, problem, out, field)
+        else:
+            path = render.beside(sol, reference, problem, out, field)
     except render.Unavailable as err:
         print(f"sph-verify: cannot render: {err}", file=sys.stderr)
         return 1
+    print(f"wrote {path}")
     return 0
 
 
 def _render(args):
     sol, problem = open_run(args.run)
     out = args.out or str(Path(args.run).with_name(f"{Path(args.run).stem}_{args.field}.png"))
-    if not args.beside:
-        return draw(sol, problem, args.field, out)
-    from studies.report import render
-    reference, _ = open_run(args.beside)
-    try:
-        print(f"wrote {render.beside(sol, reference, problem, out, args.field)}")
-    except render.Unavailable as err:
-        print(f"sph-verify: cannot render: {err}", file=sys.stderr)
-        return 1
-    return 0
+    return draw(sol, problem, args.field, out, open_run(args.beside)[0] if args.beside else None)
