@@ -18,7 +18,7 @@ from studies.io.errors import InputError
 
 RUNS = {"cpu": ("cpu", "auto"), "cuda": ("cuda", "auto"), "cuda-block": ("cuda", "block"),
         "cuda-phases": ("cuda", "phases")}
-WARM_CELLS = {1: 8, 2: 32, 3: 32}  # a compile run's mesh: a 2D/3D blast core needs a few cells
+WARM_CELLS = 32  # a 2D/3D compile run's mesh: a blast core needs a few cells
 
 
 def nd_bytes_per_cell_update(dim):
@@ -53,7 +53,7 @@ def run(problem_name="sod", cells=(400, 3200), schemes=("godunov", "muscl"), rep
     for a, scheme in enumerate(schemes):
         for b, name in enumerate(runs):
             backend, loop = RUNS[name]
-            warm = WARM_CELLS[problem.dim] if nd else 8
+            warm = WARM_CELLS if nd else 8
             mesh.run_reference(problem, scheme, warm, backend=backend, loop=loop, **limit)  # compile outside the timing
             for c, n in enumerate(cells):
                 times = []

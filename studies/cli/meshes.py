@@ -37,15 +37,8 @@ def _run(args):
 
 
 def _sph_study(path, plan):
-    from pathlib import Path
-    import xarray as xr
-    if not Path(path).exists():
-        raise InputError(f"sph = {path!r}: no such file")
-    try:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            study = ds.load()
-    except (OSError, ValueError) as err:
-        raise InputError(f"sph = {path!r}: not a netCDF dataset ({type(err).__name__})") from None
+    from studies.io.solution import read_dataset
+    study = read_dataset(path, "sph")
     if not {"L1_rho", "wall_s"} <= set(study.data_vars) or "density" not in study.dims:
         raise InputError(f"sph = {path!r}: not an SPH study over resolution and density (no L1_rho, wall_s)")
     if study.attrs.get("problem") not in plan:

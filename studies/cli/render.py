@@ -18,16 +18,9 @@ def add_parser(sub):
 
 def open_run(path):
     """A run's Solution and its problem from a netCDF file; InputError if it is not one."""
-    import xarray as xr
     from studies import problems
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"run = {str(path)!r}: no such file")
-    try:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            sol = ds.load()
-    except (OSError, ValueError) as err:
-        raise InputError(f"run = {str(path)!r}: not a netCDF dataset ({type(err).__name__})") from None
+    from studies.io.solution import read_dataset
+    sol = read_dataset(path, "run")
     if "problem" not in sol.attrs or "solver" not in sol.attrs:
         raise InputError(f"run = {str(path)!r}: not a run's Solution (no solver and problem attributes)")
     return sol, problems.load(sol.attrs["problem"])

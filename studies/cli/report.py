@@ -2,10 +2,7 @@
 code 0 when nothing regressed, 1 when something did, 2 for bad input."""
 from pathlib import Path
 
-import xarray as xr
-
-from studies.io.errors import InputError
-from studies.io.solution import write_netcdf
+from studies.io.solution import read_dataset, write_netcdf
 from studies.report import compare as C
 from studies.report import page
 
@@ -20,20 +17,9 @@ def add_parser(sub):
     rp.set_defaults(func=run)
 
 
-def _open(path, name):
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"{name} = {str(path)!r}: no such file")
-    try:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            return ds.load()
-    except (OSError, ValueError) as err:
-        raise InputError(f"{name} = {str(path)!r}: not a netCDF dataset ({type(err).__name__})") from None
-
-
 def run(args):
-    now = _open(args.study, "study")
-    base = _open(args.baseline, "baseline")
+    now = read_dataset(args.study, "study")
+    base = read_dataset(args.baseline, "baseline")
     result = C.compare(now, base)
     print(result.verdict())
     if args.out:

@@ -1,7 +1,7 @@
-"""A 2D or 3D mesh Solution as VTK image data (`.vti`), which ParaView opens as a
-uniform grid: its fields as cell data with their names, the velocity as a vector, the
-grid's origin and spacing from the cells. Written with pyvista (the `viz` extra),
-atomically."""
+"""A 2D or 3D mesh Solution as an image: a field on its grid of cells (for maps), and
+VTK image data (`.vti`), which ParaView opens as a uniform grid: its fields as cell
+data with their names, the velocity as a vector, the grid's origin and spacing from the
+cells. Written with pyvista (the `viz` extra), atomically."""
 import numpy as np
 
 from studies.io.atomic import replacing
@@ -26,6 +26,21 @@ def grid_order(sol):
     order = np.empty_like(flat)
     order[flat] = np.arange(flat.size)
     return order, tuple(int(n) for n in shape), origin, dx
+
+
+def field_grid(sol, field, most=None):
+    """A mesh Solution's field on its grid, (ny, nx); in 3D the plane of cells nearest
+    the box's middle in z, on its upper side; with `most`, block-averaged down to at most
+    that many cells along an axis."""
+    order, shape, _, _ = grid_order(sol)
+    grid = sol[field].values[order].reshape(shape[::-1])
+    if len(shape) == 3:
+        grid = grid[shape[2] // 2]
+    block = 1 if most is None else max(1, -(-max(grid.shape) // most))
+    while any(n % block for n in grid.shape):
+        block += 1
+    ny, nx = grid.shape
+    return grid.reshape(ny // block, block, nx // block, block).mean(axis=(1, 3))
 
 
 def write_vti(sol, path):

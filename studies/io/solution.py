@@ -63,6 +63,20 @@ def volumes(solution):
     return np.full(solution.sizes["x"], float(solution.attrs["dx"]))
 
 
+def read_dataset(path, field):
+    """A netCDF dataset loaded whole from `path`; InputError naming the command's `field`
+    where there is no such file or it is not netCDF."""
+    from studies.io.errors import InputError
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{field} = {str(path)!r}: no such file")
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            return ds.load()
+    except (OSError, ValueError) as err:
+        raise InputError(f"{field} = {str(path)!r}: not a netCDF dataset ({type(err).__name__})") from None
+
+
 def write_netcdf(dataset, path):
     """Write atomically, with the provenance and the variables' names and units
     (studies.io.describe) that the dataset does not carry yet."""

@@ -48,12 +48,12 @@ def _panel(fig, ax, x, y, value, cmap, limits, label):
 def state_map(sol, problem, path):
     """A 2D or 3D mesh Solution's density and pressure over the plane (in 3D the cells
     nearest z = 0), for a problem without an exact solution to set them against."""
-    from studies.run.mesh_study import field_grid
+    from studies.io.image_data import field_grid
     a, b = problem.domain
     plt = plots.pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10.4, 4.6))
     for ax, q in zip(axes, ("rho", "p")):
-        art = ax.imshow(field_grid(sol, problem, q), origin="lower", extent=(a, b, a, b), cmap="viridis",
+        art = ax.imshow(field_grid(sol, q), origin="lower", extent=(a, b, a, b), cmap="viridis",
                         interpolation="nearest")
         ax.set_title(plots.label_of(q, problem), fontsize=10)
         ax.set_xlabel("x")

@@ -15,7 +15,8 @@ def _runs(records, name):
 
 
 def _where(rec):
-    return rec.attrs.get("device", "card") if rec.attrs["backend"] == "cuda" else "CPU"
+    """The card's name without its compute capability, or "CPU"."""
+    return rec.attrs.get("device", "card").split(" (")[0] if rec.attrs["backend"] == "cuda" else "CPU"
 
 
 def vortex_order(records, path):
@@ -26,6 +27,8 @@ def vortex_order(records, path):
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     ax.loglog(n, err, "o-", label="MUSCL-Hancock (split, MC, HLLC)")
     ax.loglog(n, err[0] * (n / n[0]) ** -2.0, "k--", lw=0.8, label="second order")
+    ax.set_xticks(n, [f"{int(k)}" for k in n])
+    ax.minorticks_off()
     ax.set_xlabel("cells along an axis")
     ax.set_ylabel("L1(rho) at t = 10")
     ax.set_title("isentropic vortex, once across the box")
@@ -79,15 +82,23 @@ def density_maps(records, name, path, which=None):
 
 
 def mode_amplitude(records, path):
+    """M(t) of every run, and below it each run's relative difference from the finest."""
     runs = _runs(records, "kelvin-helmholtz")
+    finest_n, finest = runs[-1]
     plt = plots.pyplot()
-    fig, ax = plt.subplots(figsize=(6.0, 4.4))
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.0, 6.4), sharex=True, height_ratios=(3, 2))
     for n, rec in runs:
-        ax.semilogy(rec["series_t"].values, rec["mode_amplitude"].values, lw=1.2, label=f"{n}^2 ({_where(rec)})")
-    ax.set_xlabel("t")
-    ax.set_ylabel("mode amplitude M (McNally et al. 2012)")
-    ax.set_title("Kelvin-Helmholtz: the seeded mode's growth")
-    ax.legend()
+        t, m = rec["series_t"].values, rec["mode_amplitude"].values
+        top.semilogy(t, m, lw=1.2, label=f"{n}^2")
+        if n != finest_n:
+            bottom.plot(t, m / finest["mode_amplitude"].values - 1.0, lw=1.2, label=f"{n}^2")
+    top.set_ylabel("mode amplitude M (McNally et al. 2012)")
+    top.set_title("Kelvin-Helmholtz: the seeded mode's growth")
+    top.legend(title=_where(finest), fontsize=9, title_fontsize=9)
+    bottom.axhline(0.0, color="k", lw=0.6)
+    bottom.set_xlabel("t")
+    bottom.set_ylabel(f"M / M({finest_n}^2) - 1")
+    bottom.legend(fontsize=8)
     return plots.save(fig, path)
 
 

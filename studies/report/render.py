@@ -89,7 +89,7 @@ def _who(sol):
     """A Solution's solver, in a few words."""
     if "V" in sol:
         return f"{sol.attrs['solver']} mesh"
-    return "SPH" if sol.attrs["solver"] not in ("exact",) else "exact"
+    return "exact" if sol.attrs["solver"] == "exact" else "SPH"
 
 
 def draw(pos, values, spacing, t, problem, label, path=None, limits=None):

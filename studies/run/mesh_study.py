@@ -13,6 +13,7 @@ import xarray as xr
 from studies import problems
 from studies.io import norms
 from studies.io.errors import InputError
+from studies.io.image_data import field_grid
 from studies.io.solution import write_netcdf
 from studies.run import mesh
 
@@ -27,24 +28,6 @@ PLANS = {
              "sedov-3d": (64, 128, 256), "riemann-2d-3": (1024,), "riemann-2d-6": (1024,),
              "kelvin-helmholtz": (256, 512, 1024, 2048, 4096)},
 }
-
-
-def field_grid(sol, problem, field="rho"):
-    """A mesh Solution's field on the cell grid, (ny, nx); in 3D the plane of cells
-    nearest z = 0 on its positive side; block-averaged down to at most MAP_CELLS along
-    an axis."""
-    dx, a = float(sol.attrs["dx"]), problem.domain[0]
-    index = [np.rint((sol[q].values - a) / dx - 0.5).astype(int) for q in "xyz"[:problem.dim]]
-    keep = np.ones(sol.sizes["x"], bool)
-    if problem.dim == 3:
-        keep = index[2] == int(np.rint(-a / dx))
-    n = int(index[0].max()) + 1
-    grid = np.empty((n, n))
-    grid[index[1][keep], index[0][keep]] = sol[field].values[keep]
-    block = max(1, -(-n // MAP_CELLS))
-    while n % block:
-        block += 1
-    return grid.reshape(n // block, block, n // block, block).mean(axis=(1, 3))
 
 
 def shell_profile(sol, problem):
@@ -65,7 +48,7 @@ def record(sol, problem, backend):
              "t": float(sol.attrs["t"]), "dim": problem.dim}
     data = {}
     if problem.kind in MAPPED:
-        data["rho_map"] = (("map_y", "map_x"), field_grid(sol, problem).astype(np.float32))
+        data["rho_map"] = (("map_y", "map_x"), field_grid(sol, "rho", MAP_CELLS).astype(np.float32))
     if problem.has_exact:
         attrs["l1_rho"] = norms.errors(sol, problem)["L1"]["rho"]
     if problem.kind == "sedov":
