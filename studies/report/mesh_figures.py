@@ -98,7 +98,8 @@ def mode_amplitude(records, path):
     bottom.axhline(0.0, color="k", lw=0.6)
     bottom.set_xlabel("t")
     bottom.set_ylabel(f"M / M({finest_n}^2) - 1")
-    bottom.legend(fontsize=8)
+    if len(runs) > 1:  # a single run has no finer one to differ from
+        bottom.legend(fontsize=8)
     return plots.save(fig, path)
 
 
