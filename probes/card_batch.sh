@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now: part 17 (sod-seed's host share against .base,
-# then the 2D batch sweep alone, ~450 s); part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
+# writes in $OUT/batch.tgz. Most wanted now: part 18 (the pair list: the 3D step against
+# .base = 74bfa73, CUDA against the CPU twin, ~500 s), then 19 (2D, and 3D at 3e7); part 17
+# (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
 # part 12 (Sedov 3D's error against cost, SPH and the mesh on one card) ran on 2026-12-22; parts 10 and 11 (the 2D/3D mesh) and 8
 # (the liquids) ran on 2026-12-22, and part 10 took part 7's last step too; earlier:
 # part 7's last step alone (its ratio to .base = main before levels, 5e32043, with
@@ -229,5 +230,23 @@ timeout 90 python3 -m probes.seed_host_profile $OUT/head > $OUT/seed_host.log 2>
 (cd .base && PYTHONPATH=/tmp/site:. timeout 90 python3 -m probes.seed_host_profile $OUT/base) > $OUT/seed_host_base.log 2>&1; snap
 timeout 300 python3 -m studies.cli bench-batch --dim 2 --cases 32 --out $OUT/batch2d.nc > $OUT/batch2d.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 17, not '$1'" >&2; exit 2 ;;
+18)
+# the pair list (issue 38): the 3D step at 1e6 and 1e7 at HEAD and at .base (main before
+# it, 74bfa73, with probes/ copied in: carry .base) on one card; CUDA against the CPU twin
+# on the scenes that now list pairs (3D and 2D, walls and none, gas, liquid, solid)
+b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision $4 --out $OUT/$5.nc > $OUT/$5.log 2>&1; snap; }
+b 150 3 "1e6 1e7" "float64 float32" step3d_list
+(cd .base && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim 3 --split-n 1e6 1e7 --precision float64 --out $OUT/step3d_base.nc) > $OUT/step3d_base.log 2>&1; snap
+(time timeout 240 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=sedov-3d --scene=hydrostatic-3d --scene=taylor-bar-3d --scene=sedov-2d --scene=dam-break-2d) > $OUT/check.log 2>&1; snap
+;;
+19)
+# the pair list in 2D (HEAD against .base, as part 18), the 3D step at 3e7, and CUDA
+# against the CPU twin on the two 3D scenes part 18's 240 s did not reach
+b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision $4 --out $OUT/$5.nc > $OUT/$5.log 2>&1; snap; }
+b 120 2 "1e6 1e7" float64 step2d_list
+(cd .base && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim 2 --split-n 1e6 1e7 --precision float64 --out $OUT/step2d_base.nc) > $OUT/step2d_base.log 2>&1; snap
+timeout 200 python3 -m studies.cli bench --backend cuda --repeats 3 --steps 4 --dim 3 --split-n 3e7 --precision float64 --out $OUT/step3d_3e7_list.nc > $OUT/step3d_3e7_list.log 2>&1; snap
+(time timeout 200 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=sedov-3d --scene=taylor-bar-3d) > $OUT/check.log 2>&1; snap
+;;
+*) echo "card_batch.sh: part must be 0 to 19, not '$1'" >&2; exit 2 ;;
 esac

@@ -37,6 +37,11 @@ def grid_slots(dim):
     return 3 * dim, 4 * dim, 5 * dim
 
 
+def mirror_codes(dim, modes):
+    """How many mirror codes a pair list must tell apart (sph.pairs): 4^dim with walls."""
+    return 1 << (2 * dim) if 2 in modes else 1
+
+
 def make_boundary(dim, modes):
     """The boundary functions for per-axis modes (a tuple of dim BOUNDARY_MODES values)."""
     wrap = wrap_mask(modes)
@@ -136,4 +141,4 @@ def make_boundary(dim, modes):
             s.kind[i] = FROZEN
 
     return SimpleNamespace(separation=separation, image_vel=image_vel, image_flip=image_flip, images=images,
-                           image_kind=image_kind, after_drift=after_drift)
+                           image_kind=image_kind, after_drift=after_drift, mirrors=mirror_codes(dim, modes))

@@ -11,8 +11,8 @@ import numpy as np
 
 from sph import state as S
 from sph.bodies import make_bodies
-from sph.boundaries import BOUNDARY_MODES, TRANSVERSE
-from sph.pairs import PAR
+from sph.boundaries import BOUNDARY_MODES, TRANSVERSE, mirror_codes
+from sph.pairs import LIST_ROWS, PAR, lists_pairs
 from sph.kernels import KERNELS, SUPPORT
 from sph.neighbours import LEVELS_MAX
 
@@ -320,7 +320,17 @@ def initial_state(scene):
     rows = S.TENSOR if "elastic" in scene.terms else 0
     state.update({name: z((rows, n), np.float64) for name in ("S", "dS", "dS_old", "R")})
     state["eps_p"] = z((1 if "von-mises" in scene.terms else 0, n), np.float64)
+    state["nbr"] = z((list_rows(scene), n), np.uint32)
     return {k: state[k] for k in STATE}
+
+
+def list_rows(scene):
+    """Rows of the pair list (sph.pairs): none where the terms allow no list, or where a
+    neighbour's number and its mirror code would not fit the list's 32 bits."""
+    modes = tuple(BOUNDARY_MODES[b] for b in scene.boundaries)
+    if not lists_pairs(scene.terms) or scene.n * mirror_codes(scene.dim, modes) >= 2**32:
+        return 0
+    return LIST_ROWS[scene.dim]
 
 
 def eos_host(scene, rho, e):

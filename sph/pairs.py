@@ -4,7 +4,16 @@ density pass and for the forces, with the terms a scene asked for.
 Both loops visit the candidates of sph.neighbours in a fixed order, every lanes-th one
 from number `lane` on: a team of threads shares one particle's candidates (lanes = 1:
 all of them, in order), and the team's partial sums combine in a fixed tree, so a result
-never depends on scheduling."""
+never depends on scheduling.
+
+With fixed h and summation density a particle's neighbours in the density pass are
+those of the forces (the same pair length at the same positions), so a thread that has
+a particle to itself (lanes = 1) lists them as it goes, in the order it visits them, in
+the particle's column of `s.nbr` (row 0 the count, then each neighbour as j * mirrors +
+its image's mirror code), and the forces pass reads that list instead of the cells: in
+3D some 80 pairs where the cells hold some 300 candidates. The same pairs in the same
+order give the same sums bit for bit; a particle with more neighbours than the list
+holds (a shock's compressed shell at fixed h) visits the cells as before."""
 import math
 
 import numba
@@ -49,6 +58,19 @@ def make_eos(terms):
     return eos
 
 
+# rows of s.nbr by dimension (the count, then the list): some twice a uniform lattice's
+# neighbours at h = 1.3 dp, 21 in 2D and 74 in 3D; in 1D a particle's cells hold
+# little more than its neighbours and it keeps none
+LIST_ROWS = {1: 0, 2: 1 + 48, 3: 1 + 160}
+
+
+def lists_pairs(terms):
+    """Whether the density pass can list the forces' pairs: fixed h (adaptive h solves
+    h_i in the pass, and the forces reach max(h_i, h_j)) and summation density (with the
+    continuity equation the pass does not run)."""
+    return "adaptive-h" not in terms and "continuity-density" not in terms
+
+
 def make_pairs(dim, kernel, terms, search, boundary):
     """density_sums(i, hi, lane, lanes, s) and force_sums(i, lane, lanes, s)."""
     w, dwdr = make_kernel(kernel, dim)
@@ -69,6 +91,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
     images, image_kind, separation, image_vel, flip = (boundary.images, boundary.image_kind, boundary.separation,
                                                        boundary.image_vel, boundary.image_flip)
+    listable = lists_pairs(terms)
+    mirrors = boundary.mirrors
 
     @numba.njit(inline="always")
     def density_sums(i, hi, lane, lanes, s):
@@ -82,6 +106,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
         ys = 0.0
         dys = 0.0
         xi = 1.0 / hi
+        listing = listable and lanes == 1 and s.nbr.shape[0] > 1
+        listed = 0
         seen = 0
         li = level_of(i, s)
         for img in range(images(i, s)):
@@ -99,6 +125,10 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         d2 = r0 * r0 + r1 * r1 + r2 * r2
                         length = hi if adaptive else 0.5 * (hi + h[u])
                         if d2 < (SUPPORT * length) ** 2:
+                            if listing:
+                                listed += 1
+                                if listed < s.nbr.shape[0]:
+                                    s.nbr[listed, i] = u * numba.uint64(mirrors) + numba.uint64(mirror)
                             r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
                             x = xi if adaptive else 1.0 / length
                             wij = w(r, x)
@@ -110,6 +140,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                 drs += m[u] * dwdh
                                 if pressure_energy:
                                     dys += m[u] * e[u] * dwdh
+        if listing:
+            s.nbr[0, i] = listed
         return rs, drs, ys, dys
 
     @numba.njit(inline="always")
@@ -159,18 +191,28 @@ def make_pairs(dim, kernel, terms, search, boundary):
         mxx, myy, mzz, mxy, mxz, myz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         seen = 0
         li = level_of(i, s)
-        for img in range(images(i, s)):
-            mirror = image_kind(i, s, img)
-            fx, fy, fz = flip(0, mirror), flip(1, mirror), flip(2, mirror)
-            for level in range(levels(s)):
-                for o in range(segments(i, li, level, s)):
-                    start, count = segment(i, li, level, o, s)
+        # the density pass's list of i's neighbours, if it made one and they all fit
+        listed = listable and lanes == 1 and s.nbr.shape[0] > 1 and s.nbr[0, i] < s.nbr.shape[0]
+        for img in range(1 if listed else images(i, s)):
+            mirror = 0 if listed else image_kind(i, s, img)
+            for level in range(1 if listed else levels(s)):
+                for o in range(1 if listed else segments(i, li, level, s)):
+                    if listed:
+                        start, count = 1, numba.int64(s.nbr[0, i])
+                    else:
+                        start, count = segment(i, li, level, o, s)
                     j = start + (lane - seen) % lanes
                     seen += count
                     # not range(): with a run-time step it keeps a signed trip count beside j
                     while j < start + count:
-                        u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
-                        itself = j == i and mirror == 0
+                        if listed:
+                            entry = numba.uint64(s.nbr[numba.uint64(j), i])
+                            u = entry // numba.uint64(mirrors)
+                            if mirrors > 1:
+                                mirror = numba.int64(entry % numba.uint64(mirrors))
+                        else:
+                            u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
+                        itself = u == numba.uint64(i) and mirror == 0
                         j += lanes
                         if itself:
                             continue
@@ -234,6 +276,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         if elastic:
                             # sigma_i / rho_i^2 + sigma_j / rho_j^2 beyond the pressure, a mirror
                             # image's tensor reflected across its walls
+                            fx, fy, fz = flip(0, mirror), flip(1, mirror), flip(2, mirror)
                             qj = inv_rhoj * inv_rhoj
                             txx = sxx + s.S[XX, u] * qj
                             txy = sxy + fx * fy * s.S[XY, u] * qj

@@ -96,25 +96,63 @@ CASES = [(2, ("free", "periodic")), (3, ("walls", "walls", "periodic")),
          pytest.param(3, ("periodic", "periodic", "periodic"), marks=SLOW)]
 
 
-@pytest.mark.parametrize("dim,axes", CASES, ids=lambda c: "-".join(c) if isinstance(c, tuple) else f"{c}d")
-def test_cell_lists_match_all_pairs_in_more_dimensions(dim, axes):
+def random_scene(dim, axes):
     rng = np.random.default_rng(dim * 10 + len(set(axes)))
     n = 400 if dim == 2 else 500
     box = [(0.0, 1.0)] * dim
     pos = rng.uniform(0.02, 0.98, (dim, n))
     h = rng.uniform(0.04, 0.06, n) if dim == 2 else rng.uniform(0.08, 0.1, n)
-    scene = engine.Scene(pos=pos, vel=rng.normal(0, 1, (dim, n)), rho=np.ones(n), e=rng.uniform(0.5, 2.0, n),
-                         m=rng.uniform(0.5, 1.5, n) / n, h=h, gamma=1.4, t_end=1.0, domain=box[0],
-                         boundary=axes[0], box=tuple(box[1:]), transverse=tuple(axes[1:]),
-                         terms=("summation-density", "momentum", "energy", "monaghan-viscosity"))
-    be = CpuBackend(engine.compiled_bodies(scene), n)
+    return engine.Scene(pos=pos, vel=rng.normal(0, 1, (dim, n)), rho=np.ones(n), e=rng.uniform(0.5, 2.0, n),
+                        m=rng.uniform(0.5, 1.5, n) / n, h=h, gamma=1.4, t_end=1.0, domain=box[0],
+                        boundary=axes[0], box=tuple(box[1:]), transverse=tuple(axes[1:]),
+                        terms=("summation-density", "momentum", "energy", "monaghan-viscosity"))
+
+
+def first_rates(scene, names):
+    be = CpuBackend(engine.compiled_bodies(scene), scene.n)
     be.load(engine.initial_state(scene))
     be.init()
-    got = engine._sorted(be.fetch(("pid", "rho", "acc", "de")))
+    return be.fetch(names)
+
+
+@pytest.mark.parametrize("dim,axes", CASES, ids=lambda c: "-".join(c) if isinstance(c, tuple) else f"{c}d")
+def test_cell_lists_match_all_pairs_in_more_dimensions(dim, axes):
+    scene = random_scene(dim, axes)
+    got = engine._sorted(first_rates(scene, ("pid", "rho", "acc", "de")))
     rho, acc, de = brute_force(scene)
     assert np.allclose(got["rho"], rho, rtol=1e-12, atol=0)
     assert np.allclose(got["acc"], acc, rtol=1e-12, atol=1e-12 * np.abs(acc).max())
     assert np.allclose(got["de"], de, rtol=1e-12, atol=1e-12 * np.abs(de).max())
+
+
+def test_the_pair_list_holds_every_neighbour_and_image_and_gives_the_same_forces(monkeypatch):
+    """The density pass's pair list (sph.pairs) on the 3D walled box of the test above:
+    each particle's list is its set of neighbours and their mirror images as the all-pairs
+    count finds them (itself included, as in the density sum); and with a list too short
+    for some particles (they visit the cells instead) or none at all, the forces are the
+    same bit for bit (the same pairs, summed in the same order)."""
+    scene = random_scene(3, ("walls", "walls", "periodic"))
+    full = first_rates(scene, ("pid", "nbr", "rho", "acc", "de"))
+    pid, nbr = full["pid"], full["nbr"].astype(np.int64)
+    hij = 0.5 * (scene.h[:, None] + scene.h[None, :])
+    walled = [k for k, mode in enumerate(scene.boundaries) if mode == "walls"]
+    want = {i: set() for i in range(scene.n)}
+    for (sep, _, mask), sides in zip(images(scene), itertools.product((None, 0, 1), repeat=len(walled))):
+        code = sum((side + 1) << (2 * k) for k, side in zip(walled, sides) if side is not None)
+        near = mask & (np.sqrt(np.sum(sep**2, axis=0)) < 2 * hij)
+        for i, j in zip(*np.nonzero(near)):
+            want[i].add((j, code))
+    mirrors = 1 << (2 * scene.dim)
+    counts = nbr[0]
+    assert counts.max() < nbr.shape[0]  # the default list holds all of this box's neighbours
+    for slot in range(scene.n):
+        got = {(pid[e // mirrors], e % mirrors) for e in nbr[1:counts[slot] + 1, slot]}
+        assert got == want[pid[slot]]
+    for rows in (int(np.median(counts)) + 1, 0):
+        monkeypatch.setattr(engine, "LIST_ROWS", {**engine.LIST_ROWS, 3: rows})
+        other = first_rates(scene, ("pid", "rho", "acc", "de"))
+        for name in ("pid", "rho", "acc", "de"):
+            assert np.array_equal(other[name], full[name]), (rows, name)
 
 
 def test_a_periodic_axis_wraps_a_drifted_particle_back():
