@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now: part 18 (the pair list: the 3D step against
-# .base = 74bfa73, CUDA against the CPU twin, ~500 s), then 19 (2D, and 3D at 3e7); part 17
+# writes in $OUT/batch.tgz. Most wanted now: part 20 (the Taylor bar with johnson-cook, ~400 s);
+# parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
 # (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
 # part 12 (Sedov 3D's error against cost, SPH and the mesh on one card) ran on 2026-12-22; parts 10 and 11 (the 2D/3D mesh) and 8
 # (the liquids) ran on 2026-12-22, and part 10 took part 7's last step too; earlier:
@@ -248,5 +248,15 @@ b 120 2 "1e6 1e7" float64 step2d_list
 timeout 200 python3 -m studies.cli bench --backend cuda --repeats 3 --steps 4 --dim 3 --split-n 3e7 --precision float64 --out $OUT/step3d_3e7_list.nc > $OUT/step3d_3e7_list.log 2>&1; snap
 (time timeout 200 python3 -m probes.gpu_check $OUT/check --scenes-only --scene=sedov-3d --scene=taylor-bar-3d) > $OUT/check.log 2>&1; snap
 ;;
-*) echo "card_batch.sh: part must be 0 to 19, not '$1'" >&2; exit 2 ;;
+20)
+# the Taylor bar with Johnson & Cook's strain-rate and thermal factors (term johnson-cook,
+# issue 37): 24 across at 146 m/s and Wilkins & Guinan's six speeds, then 32, 12 and 16
+# across at 146 m/s for the length's convergence
+JC="--set terms=continuity-density,momentum,stiff-eos,elastic,von-mises,kernel-correction,monaghan-viscosity,johnson-cook"
+for run in 24:146 24:210 24:153 24:183 24:89 24:123 24:204 32:146 12:146 16:146; do
+  IFS=: read -r n v <<< "$run"
+  (time timeout 120 python3 -m studies.cli run taylor-bar-3d --n $n --set v=$v $JC --backend cuda --out /tmp/taylor_jc_${n}_${v}.nc) > $OUT/taylor_jc_${n}_${v}.log 2>&1; snap
+done
+;;
+*) echo "card_batch.sh: part must be 0 to 20, not '$1'" >&2; exit 2 ;;
 esac

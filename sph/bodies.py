@@ -19,8 +19,8 @@ from sph import strength
 from sph import terms as T
 from sph.boundaries import BOUNDARY_MODES, make_boundary, wrap_mask
 from sph.neighbours import make_search
-from sph.pairs import (ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, JC_B, JC_N, SHEAR, STRESS_EPS, SWITCH_SIGMA,
-                       YIELD, make_eos, make_pairs)
+from sph.pairs import (ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, HEAT_CAPACITY, JC_B, JC_C, JC_M, JC_N, SHEAR,
+                       STRESS_EPS, SWITCH_SIGMA, T_MELT, T_ROOM, YIELD, make_eos, make_pairs)
 from sph.state import (DONE, DT, DT_FAIL, DT_FLOOR, DT_MIN, FROZEN, HELD, NO_FAIL, STEPS, TENSOR, T as TIME, T_END, XX,
                        XY, YY)
 
@@ -48,6 +48,7 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     gravity = "gravity" in terms
     elastic = "elastic" in terms
     plastic = "von-mises" in terms
+    johnson_cook = "johnson-cook" in terms
     art = "artificial-stress" in terms
     corrected = "kernel-correction" in terms
     eos = make_eos(terms)
@@ -187,15 +188,23 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     def stress_close(i, s):
         """After S moved (both halves of a step): back to the yield surface (von-mises),
         the plastic strain taking each return's increment, so that a step's two add up to
-        the stress it removed; then the artificial stress of the new total stress."""
+        the stress it removed; with johnson-cook the yield scaled by the strain rate of
+        the last forces and the temperature so far, which the return's work then raises;
+        then the artificial stress of the new total stress."""
+        par = s.par
         if plastic:
-            y = strength.yield_stress(s.eps_p[0, i], s.par[YIELD], s.par[JC_B], s.par[JC_N])
+            y = strength.yield_stress(s.eps_p[0, i], par[YIELD], par[JC_B], par[JC_N])
+            if johnson_cook:
+                t_star = s.heat[0, i] / (par[T_MELT] - par[T_ROOM]) if par[T_MELT] > 0.0 else 0.0
+                y *= strength.rate_and_heat_factor(s.rate[0, i], t_star, par[JC_C], par[JC_M])
             factor, deps = strength.radial_return(
-                (s.S[0, i], s.S[1, i], s.S[2, i], s.S[3, i], s.S[4, i], s.S[5, i]), y, s.par[SHEAR])
+                (s.S[0, i], s.S[1, i], s.S[2, i], s.S[3, i], s.S[4, i], s.S[5, i]), y, par[SHEAR])
             if factor < 1.0:
                 for c in range(TENSOR):
                     s.S[c, i] *= factor
                 s.eps_p[0, i] += deps
+                if johnson_cook and par[T_MELT] > 0.0:
+                    s.heat[0, i] += strength.plastic_heating(y, deps, s.rho[i], par[HEAT_CAPACITY])
         if art:
             p = s.p[i]
             rxx, ryy, rxy = strength.artificial_stress(s.S[XX, i] - p, s.S[YY, i] - p if dim > 1 else 0.0,
@@ -210,6 +219,8 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
         if elastic:
             g = velocity_gradient(i, grad, moment, s)
             stress_store(i, g, s)
+            if johnson_cook:
+                s.rate[0, i] = strength.equivalent_rate(g)
             if corrected:  # the plain continuity sum is short where the kernel is cut off
                 divi = -s.rho[i] * (g[0] + g[4] + g[8])
         if gravity:

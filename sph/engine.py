@@ -19,7 +19,7 @@ from sph.neighbours import LEVELS_MAX
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
          "pressure-energy", "tait-eos", "gravity", "no-tension", "stiff-eos", "elastic", "von-mises",
-         "artificial-stress", "kernel-correction")
+         "artificial-stress", "kernel-correction", "johnson-cook")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
@@ -80,6 +80,11 @@ class Scene:
     yield_stress: float = 0.0   # von-mises: the yield stress, Johnson & Cook's A
     jc_b: float = 0.0           # von-mises: Johnson & Cook's hardening B (0: perfectly plastic)
     jc_n: float = 1.0           # von-mises: Johnson & Cook's hardening exponent n
+    jc_c: float = 0.0           # johnson-cook: the strain-rate coefficient C
+    jc_m: float = 1.0           # johnson-cook: the thermal-softening exponent m
+    t_melt: float = 0.0         # johnson-cook: the melting temperature (K; 0: no softening)
+    t_room: float = 294.0       # johnson-cook: the room temperature, the solid's at the start (K)
+    heat_capacity: float = 0.0  # johnson-cook: the specific heat (J / (kg K))
     stress_eps: float = 0.3     # artificial-stress: Monaghan's epsilon
     stress_n: float = 4.0       # artificial-stress: the exponent of W / W(dp)
     dp: float = 0.0             # artificial-stress: the initial particle spacing
@@ -143,6 +148,15 @@ class Scene:
             value = getattr(self, name)
             if not (value > 0.0 if term in self.terms else value >= 0.0):
                 bad(name, value, f"must be {'> 0 with ' + term if term in self.terms else '>= 0'}")
+        if "johnson-cook" in self.terms:
+            if not self.jc_c >= 0.0:
+                bad("jc_c", self.jc_c, "must be >= 0")
+            if not self.jc_m > 0.0:
+                bad("jc_m", self.jc_m, "must be > 0")
+            if not (self.t_melt == 0.0 or self.t_melt > self.t_room >= 0.0):
+                bad("t_melt", self.t_melt, f"must be 0 (no thermal softening) or above t_room = {self.t_room!r} >= 0")
+            if self.t_melt > 0.0 and not self.heat_capacity > 0.0:
+                bad("heat_capacity", self.heat_capacity, "must be > 0 with t_melt")
         for name in ("jc_b", "stress_eps"):
             if not getattr(self, name) >= 0.0:
                 bad(name, getattr(self, name), "must be >= 0")
@@ -206,7 +220,8 @@ def check_terms(terms):
              "elastic": ("stiff-eos", "is a solid's deviatoric stress, with stiff-eos its pressure"),
              "von-mises": ("elastic", "limits the deviatoric stress of elastic"),
              "artificial-stress": ("elastic", "acts on a solid's stress (elastic)"),
-             "kernel-correction": ("elastic", "corrects a solid's velocity gradient (elastic)")}
+             "kernel-correction": ("elastic", "corrects a solid's velocity gradient (elastic)"),
+             "johnson-cook": ("von-mises", "scales the yield stress of von-mises")}
     for term, (other, why) in needs.items():
         if term in terms and other not in terms:
             bad(f"{term} {why}")
@@ -320,6 +335,7 @@ def initial_state(scene):
     rows = S.TENSOR if "elastic" in scene.terms else 0
     state.update({name: z((rows, n), np.float64) for name in ("S", "dS", "dS_old", "R")})
     state["eps_p"] = z((1 if "von-mises" in scene.terms else 0, n), np.float64)
+    state.update({name: z((1 if "johnson-cook" in scene.terms else 0, n), np.float64) for name in ("rate", "heat")})
     state["nbr"] = z((list_rows(scene), n), np.uint32)
     return {k: state[k] for k in STATE}
 

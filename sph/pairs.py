@@ -25,9 +25,10 @@ from sph.state import XX, XY, XZ, YY, YZ, ZZ
 
 # par slots: the scene's parameters of the same names, read at run time
 PAR = ("gamma", "alpha", "beta", "eps", "cfl", "cfl_force", "alpha_u", "delta", "alpha_min", "switch_sigma",
-       "eta", "rho0", "c0", "g", "shear", "yield_stress", "jc_b", "jc_n", "stress_eps", "stress_n", "dp")
+       "eta", "rho0", "c0", "g", "shear", "yield_stress", "jc_b", "jc_n", "stress_eps", "stress_n", "dp",
+       "jc_c", "jc_m", "t_melt", "t_room", "heat_capacity")
 (GAMMA, ALPHA, BETA, EPS, CFL, CFL_FORCE, ALPHA_U, DELTA, ALPHA_MIN, SWITCH_SIGMA, ETA, RHO0, C0, G, SHEAR,
- YIELD, JC_B, JC_N, STRESS_EPS, STRESS_N, DP) = range(len(PAR))
+ YIELD, JC_B, JC_N, STRESS_EPS, STRESS_N, DP, JC_C, JC_M, T_MELT, T_ROOM, HEAT_CAPACITY) = range(len(PAR))
 
 
 def make_eos(terms):

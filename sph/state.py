@@ -8,7 +8,8 @@ field is one line here and one initial value in `engine.initial_state`.
 Extents: "vector" (dim, N), "rows" ((k, N), k fixed by the scene's terms and 0 where it
 has none of them, so that a gas or a liquid carries and sorts nothing for a solid: a
 solid's symmetric 3 x 3 tensors, TENSOR rows in the component order XX, YY, ZZ, XY, XZ,
-YZ, with elastic; its plastic strain, one row, with von-mises; the pair list,
+YZ, with elastic; its plastic strain, one row, with von-mises; its strain rate and
+temperature rise, one row each, with johnson-cook; the pair list,
 sph.pairs.LIST_ROWS rows where the scene's terms allow one), "particle" (N,), "cell" (one per grid cell) and "case" (the
 control, grid and parameter values of one scene: stacked one row a case in a batch).
 Fields the sort does not carry are recomputed from the carried ones after it."""
@@ -52,6 +53,9 @@ FIELDS = (
     ("dS_old", "rows", True),
     ("R", "rows", True),
     ("eps_p", "rows", True),
+    # johnson-cook: a solid's equivalent strain rate (from the forces) and temperature rise
+    ("rate", "rows", False),
+    ("heat", "rows", True),
     # the density pass's list of each particle's neighbours for the forces (sph.pairs)
     ("nbr", "rows", False),
 )

@@ -1,7 +1,8 @@
 """A solid's formulas, particle by particle: the stiff equation of state, the deviatoric
 stress rate with the Jaumann rotation (Gray, Monaghan & Swift 2001), von Mises' yield with
-Johnson & Cook's strain hardening, and Monaghan's (2000) artificial stress; plain numba
-functions, compiled for both backends.
+Johnson & Cook's strain hardening and (term johnson-cook) their strain-rate and thermal
+factors, and Monaghan's (2000) artificial stress; plain numba functions, compiled for
+both backends.
 
 Tensors are 6-tuples of a symmetric 3 x 3 tensor's components (sph.state: XX, YY, ZZ, XY,
 XZ, YZ); a velocity gradient is a 9-tuple, G[3 a + b] = dv_a / dx_b. In 1D and 2D the
@@ -10,6 +11,13 @@ ZZ (and YY in 1D) still follow from the in-plane strain rate."""
 import math
 
 import numba
+
+# Johnson & Cook's reference strain rate (1/s): the rate of the quasi-static tests that
+# A, B and n come from
+RATE0 = 1.0
+# the fraction of plastic work that heats the solid (Taylor & Quinney 1934's ~0.9, the
+# value adiabatic Johnson & Cook computations take)
+TAYLOR_QUINNEY = 0.9
 
 
 @numba.njit(inline="always")
@@ -54,10 +62,42 @@ def von_mises(s):
 @numba.njit(inline="always")
 def yield_stress(eps_p, y0, b, n):
     """Johnson & Cook's strain hardening, Y = A + B eps_p^n (A = y0; b = 0: perfectly
-    plastic). The strain-rate and thermal factors of their model are not included."""
+    plastic); their strain-rate and thermal factors are rate_and_heat_factor's."""
     if b == 0.0 or eps_p <= 0.0:
         return y0
     return y0 + b * eps_p ** n
+
+
+@numba.njit(inline="always")
+def rate_and_heat_factor(rate, t_star, c, m):
+    """Johnson & Cook's (1983) factors on the yield stress, (1 + C ln(rate / RATE0)) (1 -
+    T*^m): rate the equivalent strain rate (no hardening below RATE0, where the log would
+    soften), T* = (T - T_room) / (T_melt - T_room) the homologous temperature, clamped to
+    [0, 1] (a solid at its melting point holds no stress)."""
+    factor = 1.0 + c * math.log(rate / RATE0) if rate > RATE0 else 1.0
+    if t_star > 0.0:
+        factor *= 1.0 - min(t_star, 1.0) ** m
+    return factor
+
+
+@numba.njit(inline="always")
+def equivalent_rate(g):
+    """The equivalent strain rate sqrt(2/3 eps' : eps') of a velocity gradient (9-tuple),
+    eps' the deviator of its symmetric part: dv_x/dx = r alone gives 2 r / 3, simple shear
+    at k gives k / sqrt(3)."""
+    gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz = g
+    third = (gxx + gyy + gzz) / 3.0
+    dxx, dyy, dzz = gxx - third, gyy - third, gzz - third
+    exy, exz, eyz = 0.5 * (gxy + gyx), 0.5 * (gxz + gzx), 0.5 * (gyz + gzy)
+    return math.sqrt(2.0 / 3.0 * (dxx * dxx + dyy * dyy + dzz * dzz + 2.0 * (exy * exy + exz * exz + eyz * eyz)))
+
+
+@numba.njit(inline="always")
+def plastic_heating(y, deps, rho, heat_capacity):
+    """The temperature rise of a plastic strain increment deps at yield stress y: the
+    TAYLOR_QUINNEY share of the work y deps per unit volume, adiabatic (a Taylor bar's
+    40-80 us leave no time for conduction)."""
+    return TAYLOR_QUINNEY * y * deps / (rho * heat_capacity)
 
 
 @numba.njit(inline="always")

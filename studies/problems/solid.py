@@ -18,7 +18,11 @@ from studies.io.errors import InputError
 from studies.problems.base import Lattice, Problem, extruded, no_auto_domain, number, table
 from sph.kernels import SUPPORT
 
-MATERIAL_KEYS = frozenset({"rho0", "bulk", "shear", "young", "poisson", "yield", "jc_b", "jc_n"})
+MATERIAL_KEYS = frozenset({"rho0", "bulk", "shear", "young", "poisson", "yield", "jc_b", "jc_n", "jc_c", "jc_m",
+                           "t_melt", "t_room", "heat_capacity"})
+# what Johnson & Cook's strain-rate and thermal factors take where the table has no value:
+# no rate hardening, no softening
+JC_DEFAULTS = {"jc_c": 0.0, "jc_m": 1.0, "t_melt": 0.0, "t_room": 294.0, "heat_capacity": 0.0}
 BAR_KEYS = frozenset({"length", "speed"})
 
 
@@ -26,8 +30,11 @@ def material(data):
     """The checked material table: rho0, the moduli as bulk (K) and shear (G) or as young
     (E) and poisson (nu), and for plasticity yield (Y, Johnson & Cook's A; 0 where the
     table has none: an elastic solid) with the optional hardening jc_b (B, default 0)
-    and jc_n (n, default 1)."""
-    table_ = table(data, "material", MATERIAL_KEYS, "rho0 and bulk, shear or young, poisson (yield, jc_b, jc_n)")
+    and jc_n (n, default 1), and for the term johnson-cook the strain-rate coefficient
+    jc_c (C), the thermal exponent jc_m (m), t_melt and t_room (K) and heat_capacity
+    (J / (kg K)) (JC_DEFAULTS where absent)."""
+    table_ = table(data, "material", MATERIAL_KEYS,
+                   "rho0 and bulk, shear or young, poisson (yield, jc_b, jc_n, jc_c, jc_m, t_melt, t_room, heat_capacity)")
     out = {"rho0": number(table_, "rho0", "material.", positive=True)}
     if "young" in table_ or "poisson" in table_:
         if "bulk" in table_ or "shear" in table_:
@@ -42,13 +49,16 @@ def material(data):
     out["yield"] = number(table_, "yield", "material.", positive=True) if "yield" in table_ else 0.0
     out["jc_b"] = number(table_, "jc_b", "material.", nonneg=True) if "jc_b" in table_ else 0.0
     out["jc_n"] = number(table_, "jc_n", "material.", positive=True) if "jc_n" in table_ else 1.0
+    for key, default in JC_DEFAULTS.items():
+        out[key] = number(table_, key, "material.", positive=key == "jc_m", nonneg=True) if key in table_ else default
     return out
 
 
 def engine_constants(mat):
     """The engine's Scene constants of a material."""
     return {"rho0": mat["rho0"], "c0": math.sqrt(mat["bulk"] / mat["rho0"]), "shear": mat["shear"],
-            "yield_stress": mat["yield"], "jc_b": mat["jc_b"], "jc_n": mat["jc_n"]}
+            "yield_stress": mat["yield"], "jc_b": mat["jc_b"], "jc_n": mat["jc_n"],
+            **{key: mat[key] for key in JC_DEFAULTS}}
 
 
 @dataclass(frozen=True, kw_only=True)

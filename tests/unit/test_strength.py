@@ -75,6 +75,52 @@ def test_johnson_cook_hardening():
     assert strength.yield_stress(0.5, 90e6, 0.0, 0.31) == 90e6
 
 
+def test_johnson_cook_rate_and_heat_factors_by_hand():
+    """(1 + C ln(rate / 1 s^-1)) (1 - T*^m) with copper's C = 0.025 and m = 1.09 (Johnson
+    & Cook 1983): at 1e4 /s 1 + 0.025 ln(1e4) = 1.2302585; below 1 /s no change; at
+    T* = 0.5, 1 - 0.5^1.09 = 1 - exp(-1.09 ln 2) = 0.5302386; at and above the melting point no strength."""
+    c, m = 0.025, 1.09
+    assert strength.rate_and_heat_factor(1e4, 0.0, c, m) == pytest.approx(1.2302585, rel=1e-7)
+    assert strength.rate_and_heat_factor(0.5, 0.0, c, m) == 1.0
+    assert strength.rate_and_heat_factor(1.0, 0.5, c, m) == pytest.approx(0.5302386, rel=1e-7)
+    assert strength.rate_and_heat_factor(1e4, 0.5, c, m) == pytest.approx(1.2302585 * 0.5302386, rel=1e-7)
+    assert strength.rate_and_heat_factor(1e4, 1.2, c, m) == 0.0
+
+
+def test_equivalent_strain_rate_by_hand():
+    """sqrt(2/3 eps' : eps'): dv_x/dx = r gives eps' = diag(2r/3, -r/3, -r/3), 2 r / 3;
+    v_x = k y gives eps'_xy = k / 2, k / sqrt(3); a rigid spin none."""
+    r, k = 3e3, 1e4
+    grad = np.zeros((3, 3))
+    grad[0, 0] = r
+    assert strength.equivalent_rate(tuple(grad.ravel())) == pytest.approx(2 * r / 3, rel=1e-15)
+    grad = np.zeros((3, 3))
+    grad[0, 1] = k
+    assert strength.equivalent_rate(tuple(grad.ravel())) == pytest.approx(k / math.sqrt(3), rel=1e-15)
+    grad[1, 0] = -k
+    assert strength.equivalent_rate(tuple(grad.ravel())) == 0.0
+
+
+def test_plastic_heating_by_hand():
+    """0.9 of the work Y deps per unit volume over rho c_p: Y = 100 MPa, deps = 0.01 in
+    copper (8920 kg/m^3, 383 J/(kg K)): 0.9e6 / 3,416,360 = 0.2634383 K."""
+    assert strength.plastic_heating(1e8, 0.01, 8920.0, 383.0) == pytest.approx(0.2634383, rel=1e-7)
+
+
+def test_johnson_cook_without_rate_or_heat_is_plain_von_mises():
+    """The term johnson-cook with C = 0 and no melting point scales the yield by exactly 1:
+    the plastic piston's run is the same bit for bit as without the term."""
+    from studies import scenes
+    problem, method = scenes.method_for("piston-1d", {"n": 100})
+    plain = scenes.build(problem, method)
+    jc = scenes.build(problem, dict(method, terms=method["terms"] + ["johnson-cook"]))
+    assert "von-mises" in plain.terms and jc.jc_c == 0.0 and jc.t_melt == 0.0
+    a, b = engine.run(plain, backend="cpu")["state"], engine.run(jc, backend="cpu")["state"]
+    assert a["eps_p"].max() > 0.0  # the plastic wave went through: the yield acted
+    for name in ("pos", "vel", "rho", "S", "eps_p"):
+        assert np.array_equal(a[name], b[name]), name
+
+
 def test_artificial_stress_principal_axes():
     """Uniaxial tension s along x: R_xx = -eps s / rho^2 alone; the same tension along
     the diagonal: R = R_1 n n^T, all three components R_1 / 2; compression: none."""
@@ -138,6 +184,7 @@ def test_stiff_eos_speed_takes_shear_only_with_elastic():
     (("summation-density", "momentum", "stiff-eos", "elastic"), "elastic needs continuity-density"),
     (("continuity-density", "momentum", "stiff-eos", "tait-eos"), "one equation of state"),
     (("continuity-density", "momentum", "stiff-eos", "energy"), "a solid's pressure"),
+    (("continuity-density", "momentum", "stiff-eos", "elastic", "johnson-cook"), "johnson-cook scales the yield"),
 ])
 def test_solid_terms_refused(terms, why):
     with pytest.raises(SceneError, match=why):
@@ -153,3 +200,10 @@ def test_solid_parameters_refused():
         Scene(**kw).validate()
     with pytest.raises(SceneError, match=r"shear = 0\.0: must be > 0 with elastic"):
         Scene(**dict(kw, shear=0.0, yield_stress=1.0)).validate()
+    jc = dict(kw, yield_stress=1.0, terms=kw["terms"] + ("johnson-cook",))
+    with pytest.raises(SceneError, match=r"t_melt = 200\.0: must be 0 \(no thermal softening\) or above t_room"):
+        Scene(**dict(jc, t_melt=200.0)).validate()
+    with pytest.raises(SceneError, match=r"heat_capacity = 0\.0: must be > 0 with t_melt"):
+        Scene(**dict(jc, t_melt=1356.0)).validate()
+    with pytest.raises(SceneError, match=r"jc_c = -0\.1: must be >= 0"):
+        Scene(**dict(jc, jc_c=-0.1)).validate()
