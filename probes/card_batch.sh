@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
-# writes in $OUT/batch.tgz. Most wanted now: part 20 (the Taylor bar with johnson-cook, ~400 s);
-# parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
+# writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
+# Nothing built waits for a card now: part 20 (the Taylor bar with johnson-cook, ~200 s)
+# and parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
 # (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
 # part 12 (Sedov 3D's error against cost, SPH and the mesh on one card) ran on 2026-12-22; parts 10 and 11 (the 2D/3D mesh) and 8
 # (the liquids) ran on 2026-12-22, and part 10 took part 7's last step too; earlier:
