@@ -9,20 +9,21 @@ Dfoot / D0 against the impact speed.
 
 writes DIR/taylor-bar-johnson-cook.md and DIR/taylor-bar-johnson-cook.png."""
 import argparse
+import math
 import re
 from pathlib import Path
 
-
+from reference.experiments import taylor_bar
 from studies.io.atomic import replacing, write_text
 
-SHOTS = Path(__file__).resolve().parents[1] / "reference" / "data" / "taylor_bar_copper_final_shape.csv"
 RUN = re.compile(r"(\d+) particles \(n = (\d+)\).*?final length ([\d.]+) L0, foot ([\d.]+) D0", re.S)
 SPEED = re.compile(r"at (\d+(?:\.\d+)?) m/s")
 
 
 def shots():
-    rows = [line.split(",") for line in SHOTS.read_text().splitlines() if line and not line.startswith(("#", "dataset"))]
-    return [(r[0].replace("_", " "), float(r[2]), float(r[8]), float(r[10]) if r[10] else None) for r in rows]
+    """(name, speed, Lf / L0, Dfoot / D0 or None) of each shot."""
+    return [(r["dataset"].replace("_", " "), r["speed"], r["length_ratio"],
+             None if math.isnan(r["foot_ratio"]) else r["foot_ratio"]) for r in taylor_bar()]
 
 
 def jc_runs(folder):

@@ -30,6 +30,14 @@ def stiff(rho, rho0, c0, shear):
 
 
 @numba.njit(inline="always")
+def strain_rate_deviator(g):
+    """(xx, yy, zz, xy, xz, yz) of eps' = eps - tr(eps) I / 3, eps = (G + G^T) / 2."""
+    gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz = g
+    third = (gxx + gyy + gzz) / 3.0
+    return gxx - third, gyy - third, gzz - third, 0.5 * (gxy + gyx), 0.5 * (gxz + gzx), 0.5 * (gyz + gzy)
+
+
+@numba.njit(inline="always")
 def stress_rate(g, s, shear):
     """dS/dt = 2 G (eps' ) + Omega S - S Omega: Hooke's law for the deviatoric strain rate
     eps' = eps - tr(eps) I / 3, eps = (G + G^T) / 2, and the Jaumann terms with the spin
@@ -37,8 +45,7 @@ def stress_rate(g, s, shear):
     invariants alone)."""
     xx, yy, zz, xy, xz, yz = s
     gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz = g
-    third = (gxx + gyy + gzz) / 3.0
-    exy, exz, eyz = 0.5 * (gxy + gyx), 0.5 * (gxz + gzx), 0.5 * (gyz + gzy)
+    dxx, dyy, dzz, exy, exz, eyz = strain_rate_deviator(g)
     wxy, wxz, wyz = 0.5 * (gxy - gyx), 0.5 * (gxz - gzx), 0.5 * (gyz - gzy)  # Omega_ab; Omega_ba = -Omega_ab
     two_g = 2.0 * shear
     # (Omega S - S Omega)_ab, written out with Omega's antisymmetry
@@ -48,7 +55,7 @@ def stress_rate(g, s, shear):
     rxy = wxy * (yy - xx) + wxz * yz + wyz * xz
     rxz = wxz * (zz - xx) + wxy * yz - wyz * xy
     ryz = wyz * (zz - yy) - wxy * xz - wxz * xy
-    return (two_g * (gxx - third) + rxx, two_g * (gyy - third) + ryy, two_g * (gzz - third) + rzz,
+    return (two_g * dxx + rxx, two_g * dyy + ryy, two_g * dzz + rzz,
             two_g * exy + rxy, two_g * exz + rxz, two_g * eyz + ryz)
 
 
@@ -85,10 +92,7 @@ def equivalent_rate(g):
     """The equivalent strain rate sqrt(2/3 eps' : eps') of a velocity gradient (9-tuple),
     eps' the deviator of its symmetric part: dv_x/dx = r alone gives 2 r / 3, simple shear
     at k gives k / sqrt(3)."""
-    gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz = g
-    third = (gxx + gyy + gzz) / 3.0
-    dxx, dyy, dzz = gxx - third, gyy - third, gzz - third
-    exy, exz, eyz = 0.5 * (gxy + gyx), 0.5 * (gxz + gzx), 0.5 * (gyz + gzy)
+    dxx, dyy, dzz, exy, exz, eyz = strain_rate_deviator(g)
     return math.sqrt(2.0 / 3.0 * (dxx * dxx + dyy * dyy + dzz * dzz + 2.0 * (exy * exy + exz * exz + eyz * eyz)))
 
 
