@@ -2,7 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Nothing built waits for a card now: part 20 (the Taylor bar with johnson-cook, ~200 s)
+# Waiting for a card: part 21 (the batch with a group of blocks a case, issue 38, ~250 s).
+# Part 20 (the Taylor bar with johnson-cook, ~200 s)
 # and parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
 # (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
 # part 12 (Sedov 3D's error against cost, SPH and the mesh on one card) ran on 2026-12-22; parts 10 and 11 (the 2D/3D mesh) and 8
@@ -259,5 +260,17 @@ for run in 24:146 24:210 24:153 24:183 24:89 24:123 24:204 32:146 12:146 16:146;
   (time timeout 120 python3 -m studies.cli run taylor-bar-3d --n $n --set v=$v $JC --backend cuda --out /tmp/taylor_jc_${n}_${v}.nc) > $OUT/taylor_jc_${n}_${v}.log 2>&1; snap
 done
 ;;
-*) echo "card_batch.sh: part must be 0 to 20, not '$1'" >&2; exit 2 ;;
+21)
+# the batch with a group of blocks a case (issue 38's 10x): the 2D sweep of 32 cases of
+# 64^2 at HEAD and at .base (50f41ca, one block a case, with probes/ copied in: carry
+# .base), same card; then 16 cases (the same 4 blocks a case: the particles cap it), 64
+# cases (2 a case) and the 1D sweep (one a case: 600-1000 particles fill one block)
+bb() { timeout $1 python3 -m studies.cli bench-batch --dim $2 --cases $3 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
+bb 150 2 32 batch2d_32
+(cd .base && PYTHONPATH=/tmp/site:. timeout 150 python3 -m studies.cli bench-batch --dim 2 --cases 32 --out $OUT/batch2d_32_base.nc) > $OUT/batch2d_32_base.log 2>&1; snap
+bb 100 2 16 batch2d_16
+bb 120 2 64 batch2d_64
+bb 100 1 32 batch1d_32
+;;
+*) echo "card_batch.sh: part must be 0 to 21, not '$1'" >&2; exit 2 ;;
 esac

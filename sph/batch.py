@@ -1,5 +1,6 @@
-"""Batched sweeps on the GPU: many small scenes advanced together, one block each, in
-one launch per `check_every` steps (`k_batch_loop`).
+"""Batched sweeps on the GPU: many small scenes advanced together, a group of blocks
+each, in one launch per `check_every` steps (`k_batch_loop`): as many blocks a case as
+the card's SMs allow with one block on each, no more than its particles fill.
 
 Scenes batch together when they compile to the same bodies (same terms, kernel,
 boundary and precision; the coefficients may differ) and each fits one block. Each case
@@ -26,8 +27,10 @@ def batch_key(scene):
 def run_batch(scenes, check_every=64):
     """Advance every scene to its t_end together. Returns one entry per scene, in order:
     the dict engine.run returns (wall_s: the batch's time loop over the number of cases;
-    batch_wall_s, batch_size; loop 'batch') or the SimulationError that stopped it."""
+    batch_wall_s, batch_size, batch_blocks_per_case; loop 'batch') or the SimulationError
+    that stopped it."""
     from numba import cuda
+    from numba import config
     from sph.cuda import SCAN_THREADS, CudaBackend, Work, bare
     keys = {batch_key(s) for s in scenes}
     if len(keys) != 1 or None in keys:
@@ -57,11 +60,14 @@ def run_batch(scenes, check_every=64):
     order = cuda.device_array(int(offsets[-1]), dtype=np.int64)
     cursor = cuda.device_array(int(cell_offsets[-1]), dtype=np.int64)
     d_off, d_cells = cuda.to_device(offsets), cuda.to_device(cell_offsets)
+    group = group_size(len(scenes), max(sc.n for sc in scenes),
+                       1 if config.ENABLE_CUDASIM else cuda.get_current_device().MULTIPROCESSOR_COUNT)
     w = Work(order, cursor, bare(spare), cuda.device_array((0, 1, 1), dtype=np.int64),
-             cuda.device_array((1, 3), dtype=np.float64))  # no clock marks; the team buffer's placeholder
+             cuda.device_array((1, 3), dtype=np.float64),  # no clock marks; the team buffer's placeholder
+             cuda.to_device(np.zeros((len(scenes), 2), dtype=np.int32)))
     start = time.perf_counter()
     while True:
-        kernel[len(scenes), SCAN_THREADS](check_every, d_off, d_cells, bare(s), w)
+        kernel[len(scenes) * group, SCAN_THREADS](check_every, d_off, d_cells, bare(s), w)
         if (dev["ctl"].copy_to_host()[:, S.DONE] != 0.0).all():
             break
     cuda.synchronize()
@@ -82,6 +88,14 @@ def run_batch(scenes, check_every=64):
                     "compile_s": compile_s, "backend": "cuda", "device": name, "loop": "batch",
                     "frames": []})
     return out
+
+
+def group_size(cases, largest, sms):
+    """Blocks a case: every case's blocks resident at once (its barrier waits for all of
+    them; one block of SCAN_THREADS fills an SM), and no more than the largest case's
+    particles give a thread each. The simulator runs one block at a time: 1 there."""
+    from sph.cuda import SCAN_THREADS
+    return max(1, min(sms // cases, -(-largest // SCAN_THREADS)))
 
 
 def groups(scenes):

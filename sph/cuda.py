@@ -128,6 +128,7 @@ class CudaBackend:
         self.no_stamps = cuda.device_array((0, GRID_MARKS, 1), dtype=np.int64)
         # the grid kernel's team buffer is its own (shared memory): Work holds one of its type
         self.no_buf = cuda.device_array((1, 3), dtype=np.float64)
+        self.no_bar = cuda.device_array((1, 2), dtype=np.int32)  # one case: the batch's barrier rows
         self.saved = None
 
     @property
@@ -189,7 +190,7 @@ class CudaBackend:
 
     def _work(self, stamps):
         """The loops' Work: the spare as it is now (the per-phase gather swaps it)."""
-        return Work(self.order, self.cursor, bare(self.spare), stamps, self.no_buf)
+        return Work(self.order, self.cursor, bare(self.spare), stamps, self.no_buf, self.no_bar)
 
     def run_steps(self, steps, stamps=None):
         """Advance `steps` steps (fewer where the run ends). In the grid loop, `stamps`

@@ -2,7 +2,9 @@
 in one block (`k_block_loop`, one thread a particle, block barriers between phases), over
 a cooperative grid of blocks (`k_grid_loop`: block 0 advances and sorts, a team of TEAM
 threads shares each particle's neighbour candidates, grid barriers between phases), and
-many scenes at once, one block each (`k_batch_loop`). The step launched per phase is the
+many scenes at once, a group of blocks each (`k_batch_loop`: the group's first block
+advances and sorts, all of them share the pair sums, one thread a particle, barriers
+between the group's blocks). The step launched per phase is the
 same plan run from the host (sph.cuda). The physics are the scene's bodies (sph.bodies),
 the same source the CPU runs."""
 import math
@@ -18,8 +20,9 @@ from sph.state import DONE, DT_MIN, FROZEN, make_case_view
 from sph.step import ended, make_step_plan
 
 # what a loop works in beside the state: the sort's order, cursor and spare record, the
-# grid loop's clock marks, and its team buffer (made in shared memory by the kernel)
-Work = namedtuple("Work", ("order", "cursor", "spare", "stamps", "buf"))
+# grid loop's clock marks, its team buffer (made in shared memory by the kernel), and the
+# batch's barrier counters (a row per case: arrivals, generation)
+Work = namedtuple("Work", ("order", "cursor", "spare", "stamps", "buf", "bar"))
 # its registers must allow a full block (the simulator's jit takes no launch bounds)
 ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS,)}
 device = cuda.jit(device=True)
@@ -166,17 +169,103 @@ def build(bodies, stamped=False):
         instead of launches, so `steps` steps cost one launch."""
         block_loop(steps, s, w)
 
+    # many scenes at once: case b has blocks b * g ... b * g + g - 1 of the launch (g =
+    # gridDim / cases); its first block advances and sorts, the group shares the rest
+    @device
+    def group_of(w):
+        """(g, this block's rank in its case's group, the first of its threads' particle
+        slots, the slots' stride)."""
+        g = cuda.gridDim.x // w.bar.shape[0]
+        rank = cuda.blockIdx.x % g
+        return g, rank, rank * cuda.blockDim.x + cuda.threadIdx.x, g * cuda.blockDim.x
+
+    @device
+    def group_barrier(w):
+        """Every thread of the case's g blocks waits here for all of them, their writes
+        seen by all after it: a block barrier, then (g > 1) thread 0 of each block counts
+        in at the case's row of w.bar and the last one in releases the others by raising
+        the generation. The blocks must be resident together: the batch launches no
+        more than one block per SM."""
+        cuda.syncthreads()
+        g = cuda.gridDim.x // w.bar.shape[0]
+        if g > 1 and cuda.threadIdx.x == 0:
+            b = cuda.blockIdx.x // g
+            cuda.threadfence()
+            gen = cuda.atomic.add(w.bar, (b, 1), 0)
+            cuda.threadfence()
+            if cuda.atomic.add(w.bar, (b, 0), 1) == g - 1:
+                cuda.atomic.exch(w.bar, (b, 0), 0)
+                cuda.threadfence()
+                cuda.atomic.add(w.bar, (b, 1), 1)
+            else:
+                while cuda.atomic.add(w.bar, (b, 1), 0) == gen:
+                    pass
+            cuda.threadfence()
+        cuda.syncthreads()
+
+    @device
+    def group_advance(step, s, w):
+        if group_of(w)[1] == 0:
+            block_advance(step, s, w)
+
+    @device
+    def group_sort(step, s, w):
+        if group_of(w)[1] == 0 and s.ctl[DONE] == 0.0:
+            block_sort(cuda.threadIdx.x, cuda.blockDim.x, s, w)
+            if cuda.threadIdx.x == 0:
+                s.ctl[DT_MIN] = math.inf
+        group_barrier(w)
+
+    @device
+    def group_density(step, s, w):
+        _, _, first, stride = group_of(w)
+        for i in range(first, s.pid.size, stride):
+            density(i, i + 1, s)
+        group_barrier(w)
+
+    @device
+    def group_forces(step, s, w):
+        _, _, first, stride = group_of(w)
+        mine = math.inf
+        for i in range(first, s.pid.size, stride):
+            forces(i, i + 1, s)
+            if s.kind[i] != FROZEN:
+                mine = min(mine, s.dt_i[i])
+        least = _block_min(mine)
+        if cuda.threadIdx.x == 0:
+            cuda.atomic.min(s.ctl, DT_MIN, least)
+        group_barrier(w)
+
+    @device
+    def group_correct(step, s, w):
+        _, _, first, stride = group_of(w)
+        for i in range(first, s.pid.size, stride):
+            correct(i, i + 1, s)
+            if s.code[i] != 0:
+                cuda.atomic.min(s.fail, 0, s.code[i])
+        group_barrier(w)
+
+    @device
+    def group_finish(step, s, w):
+        if group_of(w)[1] == 0:  # the others wait at the sort's barrier
+            block_finish(step, s, w)
+
+    _, group_loop = make_step_plan(device, {
+        "advance": group_advance, "sort": group_sort, "density": group_density, "forces": group_forces,
+        "correct": group_correct, "finish": group_finish, "done": done}, continuity)
+
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_batch_loop(steps, offsets, cell_offsets, s, w):
-        """Many scenes at once, one block each: block b runs the time loop of case b on
-        its slices of the concatenated arrays (particles offsets[b]:offsets[b + 1], cells
-        cell_offsets[b]:cell_offsets[b + 1], row b of the per-case fields), so the cases
-        share launches and nothing else."""
-        b = cuda.blockIdx.x
+        """Many scenes at once, a group of blocks each (w.bar a row a case): the blocks of
+        case b run its time loop on its slices of the concatenated arrays (particles
+        offsets[b]:offsets[b + 1], cells cell_offsets[b]:cell_offsets[b + 1], row b of
+        the per-case fields), so the cases share launches and nothing else; each
+        particle's sums are the one-block loop's, whichever block takes them."""
+        b = cuda.blockIdx.x // (cuda.gridDim.x // w.bar.shape[0])
         lo, hi = offsets[b], offsets[b + 1]
         cl, ch = cell_offsets[b], cell_offsets[b + 1]
-        mine = Work(w.order[lo:hi], w.cursor[cl:ch], case_view(w.spare, b, lo, hi, cl, ch), w.stamps, w.buf)
-        block_loop(steps, case_view(s, b, lo, hi, cl, ch), mine)
+        mine = Work(w.order[lo:hi], w.cursor[cl:ch], case_view(w.spare, b, lo, hi, cl, ch), w.stamps, w.buf, w.bar)
+        group_loop(steps, case_view(s, b, lo, hi, cl, ch), mine)
 
     # the cooperative grid: teams for the pair sums
     adaptive = bodies["adaptive"]
@@ -319,7 +408,7 @@ def build(bodies, stamped=False):
         close runs at the start of the next. `w.stamps` (steps, GRID_MARKS, blocks) takes
         each block's clock at the phases' edges."""
         buf = cuda.shared.array((SCAN_THREADS, 3), dtype=np.float64)
-        grid_loop(steps, s, Work(w.order, w.cursor, w.spare, w.stamps, buf))
+        grid_loop(steps, s, Work(w.order, w.cursor, w.spare, w.stamps, buf, w.bar))
 
     return {"k_keys": k_keys, "k_density": k_density, "k_forces": k_forces, "k_advance": k_advance,
             "k_correct": k_correct, "k_finish": k_finish, "k_block_loop": k_block_loop,

@@ -20,7 +20,7 @@ def kernels_ptx(scene, kernels):
     s = state.record(host)
     stacked = state.record({k: np.stack([v] * 2) if k in state.PER_CASE else v for k, v in host.items()})
     work = cuda_loops.Work(host["keys"], host["cell_start"], s, np.zeros((0, cuda_loops.GRID_MARKS, 1), np.int64),
-                           np.zeros((1, 3)))
+                           np.zeros((1, 3)), np.zeros((2, 2), np.int32))
     bounded = {"launch_bounds": (cuda_loops.SCAN_THREADS,)}
     signatures = {
         "k_block_loop": ((typeof(1), typeof(s), typeof(work)), bounded),

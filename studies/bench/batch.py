@@ -1,6 +1,6 @@
 """Many small scenes on the card: each alone, one after another (the engine's path for
 one scene: the grid loop up to its size), against all of them in one batch (sph.batch:
-a block each, one launch per check), as `sph-verify bench-batch` prints and writes.
+a group of blocks each, one launch per check), as `sph-verify bench-batch` prints and writes.
 
 The sweeps (`SWEEPS`): in 1D, Sod from 600 to 1000 particles (the seed's size); in 2D,
 the cylindrical blast at n x n particles with the viscosity's alpha from 0.75 to 1.25,
@@ -64,7 +64,7 @@ def measure(dim=1, count=32, n=None):
          "max_rel_diff_rho": ("case", np.array(diff))},
         coords={"case": [label for label, _ in sweep]},
         attrs={"dim": dim, "scene": SWEEPS[dim], "device": together[0]["device"], "sequential_s": sequential,
-               "batch_s": batched, "cases_per_s_alone": count / sequential, "cases_per_s_batched": count / batched,
+               "batch_s": batched, "blocks_per_case": together[0]["batch_blocks_per_case"], "cases_per_s_alone": count / sequential, "cases_per_s_batched": count / batched,
                "speedup": sequential / batched, "first_case_cpu_s": cpu["wall_s"],
                "first_case_card_s": alone[0]["wall_s"], "host_cpu": cpu["device"],
                "statistic": "one run each way: the sum of the lone time loops, and the batch's time loop"})
@@ -76,7 +76,8 @@ def table(ds):
              f"{int(ds.steps.min())}-{int(ds.steps.max())} steps each",
              f"one after another {ds.attrs['sequential_s']:.4f} s ({ds.attrs['cases_per_s_alone']:.1f} cases/s, "
              f"loop {', '.join(sorted(set(ds.loop_alone.values)))}); batched {ds.attrs['batch_s']:.4f} s "
-             f"({ds.attrs['cases_per_s_batched']:.1f} cases/s): {ds.attrs['speedup']:.1f}x",
+             f"({ds.attrs['cases_per_s_batched']:.1f} cases/s, {ds.attrs['blocks_per_case']} blocks a case): "
+             f"{ds.attrs['speedup']:.1f}x",
              f"the first case alone: {ds.attrs['first_case_card_s']:.4f} s on the card, "
              f"{ds.attrs['first_case_cpu_s']:.4f} s on the host ({ds.attrs['host_cpu']})",
              f"largest batched difference from a lone run: {float(ds.max_rel_diff_rho.max()):.1e} of the run's "

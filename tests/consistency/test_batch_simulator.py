@@ -27,6 +27,15 @@ def test_batched_cases_match_lone_runs(result):
         assert r["cuda_vs_cpu"] <= 1e-12, n
 
 
+def test_blocks_a_case_fill_the_sms_once_and_no_more_than_the_particles():
+    assert batch.group_size(32, 4096, 132) == 4   # 128 of 132 SMs
+    assert batch.group_size(16, 4096, 132) == 4   # 4 blocks of 1024 threads give each particle one
+    assert batch.group_size(64, 4096, 132) == 2
+    assert batch.group_size(32, 1000, 132) == 1   # a seed-sized case fills one block
+    assert batch.group_size(200, 4096, 132) == 1  # more cases than SMs: a block each, as before
+    assert batch.group_size(3, 140, 1) == 1       # the simulator
+
+
 def test_mixed_specifications_do_not_batch():
     a = scenes.build(*scenes.method_for("sod", {"n": 100}))
     method = scenes.method_for("sod", {"n": 100})[1]

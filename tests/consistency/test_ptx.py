@@ -70,8 +70,10 @@ def test_scene_kernels_compile_for_sm90(compiled, variant):
     # the clock marks are compiled in only for the probes (their build runs under the
     # simulator: test_cuda_simulator's clock-marks test)
     assert "%globaltimer" not in grid
-    if batch_loop:
-        assert ".maxntid 1024" in ptx["k_batch_loop"] and "%ctaid.x" in ptx["k_batch_loop"]
+    if batch_loop:  # a case's blocks meet at a barrier of their own (fenced atomics), not the grid's
+        batch = ptx["k_batch_loop"]
+        assert ".maxntid 1024" in batch and "%ctaid.x" in batch and "%nctaid.x" in batch
+        assert "membar.gl" in batch and "atom.global.exch" in batch and "cudaCGSynchronize" not in batch
 
 
 @pytest.mark.parametrize("precision", ["float64", "float32"])
