@@ -271,6 +271,8 @@ bb 150 2 32 batch2d_32
 bb 100 2 16 batch2d_16
 bb 120 2 64 batch2d_64
 bb 100 1 32 batch1d_32
+# 128^2 (16,384 particles a case, the most one block sorts; batched only from this change)
+timeout 150 python3 -m studies.cli bench-batch --dim 2 --cases 32 --n 128 --out $OUT/batch2d_32_128.nc > $OUT/batch2d_32_128.log 2>&1; snap
 ;;
 *) echo "card_batch.sh: part must be 0 to 21, not '$1'" >&2; exit 2 ;;
 esac

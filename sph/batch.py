@@ -3,7 +3,8 @@ each, in one launch per `check_every` steps (`k_batch_loop`): as many blocks a c
 the card's SMs allow with one block on each, no more than its particles fill.
 
 Scenes batch together when they compile to the same bodies (same terms, kernel,
-boundary and precision; the coefficients may differ) and each fits one block. Each case
+boundary and precision; the coefficients may differ) and each is small enough for one
+block to sort (GRID_LOOP_MAX particles, as the grid loop's block 0 sorts alone). Each case
 keeps its own particles, cells, control values and parameters, so it is isolated from
 the others: it runs the same code on the same numbers as alone in the one-block loop,
 and a case that fails stops alone."""
@@ -18,8 +19,8 @@ from sph import engine
 
 def batch_key(scene):
     """Scenes with equal keys can share a batch."""
-    from sph.cuda import ONE_BLOCK_MAX
-    if scene.n > ONE_BLOCK_MAX:
+    from sph.cuda import GRID_LOOP_MAX
+    if scene.n > GRID_LOOP_MAX:
         return None
     return engine.compile_key(scene) + (scene.dim,)
 
@@ -35,7 +36,7 @@ def run_batch(scenes, check_every=64):
     keys = {batch_key(s) for s in scenes}
     if len(keys) != 1 or None in keys:
         raise engine.SceneError("scenes: a batch needs scenes of one compiled specification, "
-                                "each small enough for one block")
+                                "each small enough for one block to sort")
     for s in scenes:
         s.validate()
     bodies = engine.compiled_bodies(scenes[0])

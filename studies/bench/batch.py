@@ -33,7 +33,7 @@ def cases(dim, count, n=None):
         sweep = [(f"n={side} alpha={a:.4f}", {"n": side, "alpha": float(a)}) for a in np.linspace(0.75, 1.25, count)]
     built = [(label, scenes.build(*scenes.method_for(SWEEPS[dim], overrides))) for label, overrides in sweep]
     if batch.batch_key(built[-1][1]) is None:
-        raise InputError(f"n = {n}: {built[-1][1].n} particles a case, more than a batch's block takes")
+        raise InputError(f"n = {n}: {built[-1][1].n} particles a case, more than one block of a batch sorts")
     return built
 
 
