@@ -107,6 +107,7 @@ def test_plastic_heating_by_hand():
     assert strength.plastic_heating(1e8, 0.01, 8920.0, 383.0) == pytest.approx(0.2634383, rel=1e-7)
 
 
+@pytest.mark.slow  # two compiles of their own (85 s on 2 cores); the factors' formulas are tested above
 def test_johnson_cook_without_rate_or_heat_is_plain_von_mises():
     """The term johnson-cook with C = 0 and no melting point scales the yield by exactly 1:
     the plastic piston's run is the same bit for bit as without the term."""
@@ -153,6 +154,7 @@ def _stretched(eps, n=16, eta=1.3):
     return float((np.sqrt((d**2).sum(0)) + 9.0 * np.eye(count)).min() / dx)
 
 
+@pytest.mark.slow  # a compile of its own (50 s on 2 cores); the stress's formula: the principal-axes test
 def test_artificial_stress_removes_the_tensile_instability():
     """Without it the stretched lattice clumps (measured: pairs at 0.40 dx), with
     Monaghan's eps = 0.3, n = 4 it stays a lattice (0.97 dx); the bounds are halfway."""
@@ -160,22 +162,35 @@ def test_artificial_stress_removes_the_tensile_instability():
     assert _stretched(0.3) > 0.9
 
 
-def test_stiff_eos_speed_takes_shear_only_with_elastic():
+SOLID_BAR = ((("continuity-density", "momentum", "stiff-eos"), 1.0),
+             (("continuity-density", "momentum", "stiff-eos", "elastic"), math.sqrt(1.0 + 4.0 / 3.0)))
+
+
+def _bar(terms):
+    pos = ((np.arange(20) + 0.5) / 20)[None]
+    return Scene(pos=pos, vel=np.zeros_like(pos), rho=np.ones(20), e=np.zeros(20), m=np.full(20, 0.05),
+                 h=np.full(20, 0.1), gamma=7.0, t_end=1.0, domain=(0.0, 1.0), terms=terms, shear=1.0)
+
+
+@pytest.mark.parametrize("terms, want", SOLID_BAR)
+def test_stiff_eos_speed_takes_shear_only_with_elastic(terms, want):
     """A bar at rest: with stiff-eos alone the signal speed is the bulk c0 (no shear
     stiffness, whatever the scene's shear), with elastic the longitudinal
-    sqrt(c0^2 + 4 G / (3 rho)); the compiled loops and the host's EOS agree."""
+    sqrt(c0^2 + 4 G / (3 rho))."""
+    scene = _bar(terms)
+    assert engine.eos_host(scene, scene.rho, scene.e)[1] == pytest.approx(np.full(20, want), rel=1e-15)
+
+
+@pytest.mark.slow  # two compiles of their own (76 s on 2 cores)
+@pytest.mark.parametrize("terms, want", SOLID_BAR)
+def test_the_compiled_loops_give_the_hosts_solid_speed(terms, want):
     from sph.cpu import CpuBackend
-    pos = ((np.arange(20) + 0.5) / 20)[None]
-    for terms, want in ((("continuity-density", "momentum", "stiff-eos"), 1.0),
-                        (("continuity-density", "momentum", "stiff-eos", "elastic"), math.sqrt(1.0 + 4.0 / 3.0))):
-        scene = Scene(pos=pos, vel=np.zeros_like(pos), rho=np.ones(20), e=np.zeros(20), m=np.full(20, 0.05),
-                      h=np.full(20, 0.1), gamma=7.0, t_end=1.0, domain=(0.0, 1.0), terms=terms, shear=1.0)
-        assert engine.eos_host(scene, scene.rho, scene.e)[1] == pytest.approx(np.full(20, want), rel=1e-15)
-        be = CpuBackend(engine.compiled_bodies(scene), scene.n)
-        be.load(engine.initial_state(scene))
-        be.init()
-        be.run_steps(1)
-        assert be.fetch(("c",))["c"] == pytest.approx(np.full(20, want), rel=1e-12), terms
+    scene = _bar(terms)
+    be = CpuBackend(engine.compiled_bodies(scene), scene.n)
+    be.load(engine.initial_state(scene))
+    be.init()
+    be.run_steps(1)
+    assert be.fetch(("c",))["c"] == pytest.approx(np.full(20, want), rel=1e-12), terms
 
 
 @pytest.mark.parametrize("terms, why", [
