@@ -154,7 +154,6 @@ def _stretched(eps, n=16, eta=1.3):
     return float((np.sqrt((d**2).sum(0)) + 9.0 * np.eye(count)).min() / dx)
 
 
-@pytest.mark.slow  # a compile of its own (50 s on 2 cores); the stress's formula: the principal-axes test
 def test_artificial_stress_removes_the_tensile_instability():
     """Without it the stretched lattice clumps (measured: pairs at 0.40 dx), with
     Monaghan's eps = 0.3, n = 4 it stays a lattice (0.97 dx); the bounds are halfway."""
