@@ -17,7 +17,7 @@ import numba
 
 from sph import strength
 from sph import terms as T
-from sph.boundaries import BOUNDARY_MODES, make_boundary, wrap_mask
+from sph.boundaries import make_boundary, modes_of, wrap_mask
 from sph.neighbours import make_search
 from sph.pairs import (ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, HEAT_CAPACITY, JC_B, JC_C, JC_M, JC_N, SHEAR,
                        STRESS_EPS, SWITCH_SIGMA, T_MELT, T_ROOM, YIELD, make_eos, make_pairs)
@@ -52,7 +52,7 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     art = "artificial-stress" in terms
     corrected = "kernel-correction" in terms
     eos = make_eos(terms)
-    modes = tuple(BOUNDARY_MODES[b] for b in boundaries)
+    modes = modes_of(boundaries)
     search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
     edges = make_boundary(dim, modes)
     density_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)

@@ -26,6 +26,11 @@ BOUNDARY_MODES = {"free": 0, "periodic": 1, "walls": 2, "open": 0}
 TRANSVERSE = ("free", "periodic", "walls")
 
 
+def modes_of(boundaries):
+    """The per-axis modes (BOUNDARY_MODES values) of per-axis boundary names."""
+    return tuple(BOUNDARY_MODES[b] for b in boundaries)
+
+
 def wrap_mask(modes):
     """The periodic axes of per-axis modes, as bits (axis k: bit k)."""
     return sum(1 << k for k, mode in enumerate(modes) if mode == 1)

@@ -11,7 +11,7 @@ import numpy as np
 
 from sph import state as S
 from sph.bodies import make_bodies
-from sph.boundaries import BOUNDARY_MODES, TRANSVERSE, mirror_codes
+from sph.boundaries import BOUNDARY_MODES, TRANSVERSE, mirror_codes, modes_of
 from sph.pairs import LIST_ROWS, PAR, lists_pairs
 from sph.kernels import KERNELS, SUPPORT
 from sph.neighbours import LEVELS_MAX
@@ -343,7 +343,7 @@ def initial_state(scene):
 def list_rows(scene):
     """Rows of the pair list (sph.pairs): none where the terms allow no list, or where a
     neighbour's number and its mirror code would not fit the list's 32 bits."""
-    modes = tuple(BOUNDARY_MODES[b] for b in scene.boundaries)
+    modes = modes_of(scene.boundaries)
     if not lists_pairs(scene.terms) or scene.n * mirror_codes(scene.dim, modes) >= 2**32:
         return 0
     return LIST_ROWS[scene.dim]
@@ -374,7 +374,7 @@ _BODIES = {}
 def compile_key(scene):
     """What the compiled bodies depend on: scenes with equal keys share them (the
     physics parameters are read at run time from `par`, open ends from `grid_f`)."""
-    modes = tuple(BOUNDARY_MODES[b] for b in scene.boundaries)
+    modes = modes_of(scene.boundaries)
     return (scene.dim, scene.kernel, tuple(sorted(scene.terms)), modes, scene.precision, reach_of(scene))
 
 
