@@ -261,18 +261,18 @@ for run in 24:146 24:210 24:153 24:183 24:89 24:123 24:204 32:146 12:146 16:146;
 done
 ;;
 21)
-# the batch with a group of blocks a case (issue 38's 10x): the 2D sweep of 32 cases of
-# 64^2 at HEAD and at .base (50f41ca, one block a case, with probes/ copied in: carry
-# .base), same card; then 16 cases (the same 4 blocks a case: the particles cap it), 64
-# cases (2 a case) and the 1D sweep (one a case: 600-1000 particles fill one block)
-bb() { timeout $1 python3 -m studies.cli bench-batch --dim $2 --cases $3 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
-bb 150 2 32 batch2d_32
-(cd .base && PYTHONPATH=/tmp/site:. timeout 150 python3 -m studies.cli bench-batch --dim 2 --cases 32 --out $OUT/batch2d_32_base.nc) > $OUT/batch2d_32_base.log 2>&1; snap
-bb 100 2 16 batch2d_16
-bb 120 2 64 batch2d_64
-bb 100 1 32 batch1d_32
-# 128^2 (16,384 particles a case, the most one block sorts; batched only from this change)
-timeout 150 python3 -m studies.cli bench-batch --dim 2 --cases 32 --n 128 --out $OUT/batch2d_32_128.nc > $OUT/batch2d_32_128.log 2>&1; snap
+# the batch with a group of blocks a case (issue 38's 10x), most wanted first: the 2D sweep
+# of 32 cases of 64^2 at HEAD and at .base (50f41ca, one block a case, with probes/ copied
+# in: carry .base), same card; then 32 cases of 128^2 (16,384 particles a case, batched
+# only from this change), 64 cases (2 blocks a case), 16 (the same 4 a case: the
+# particles cap it) and the 1D sweep (one a case: 600-1000 particles fill one block)
+bb() { timeout $1 python3 -m studies.cli bench-batch --dim $2 --cases $3 ${5:+--n $5} --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
+bb 120 2 32 batch2d_32
+(cd .base && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench-batch --dim 2 --cases 32 --out $OUT/batch2d_32_base.nc) > $OUT/batch2d_32_base.log 2>&1; snap
+bb 120 2 32 batch2d_32_128 128
+bb 80 2 64 batch2d_64
+bb 60 2 16 batch2d_16
+bb 60 1 32 batch1d_32
 ;;
 *) echo "card_batch.sh: part must be 0 to 21, not '$1'" >&2; exit 2 ;;
 esac
