@@ -2,7 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 21 (the batch with a group of blocks a case, issue 38, ~250 s).
+# Waiting for a card: part 21 (the batch with a group of blocks a case, issue 38, ~600 s;
+# probes/batch_speed.py is its first step alone, for a short call).
 # Part 20 (the Taylor bar with johnson-cook, ~200 s)
 # and parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
 # (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
@@ -267,12 +268,13 @@ done
 # only from this change), 64 cases (2 blocks a case), 16 (the same 4 a case: the
 # particles cap it) and the 1D sweep (one a case: 600-1000 particles fill one block)
 bb() { timeout $1 python3 -m studies.cli bench-batch --dim $2 --cases $3 ${5:+--n $5} --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
-bb 120 2 32 batch2d_32
-(cd .base && PYTHONPATH=/tmp/site:. timeout 120 python3 -m studies.cli bench-batch --dim 2 --cases 32 --out $OUT/batch2d_32_base.nc) > $OUT/batch2d_32_base.log 2>&1; snap
-bb 120 2 32 batch2d_32_128 128
-bb 80 2 64 batch2d_64
-bb 60 2 16 batch2d_16
-bb 60 1 32 batch1d_32
+# (the first try, 2026-12-23, gave each step 60-120 s: none finished, .base's neither)
+bb 240 2 32 batch2d_32
+(cd .base && PYTHONPATH=/tmp/site:. timeout 200 python3 -m studies.cli bench-batch --dim 2 --cases 32 --out $OUT/batch2d_32_base.nc) > $OUT/batch2d_32_base.log 2>&1; snap
+bb 200 2 32 batch2d_32_128 128
+bb 120 2 64 batch2d_64
+bb 120 2 16 batch2d_16
+bb 120 1 32 batch1d_32
 ;;
 *) echo "card_batch.sh: part must be 0 to 21, not '$1'" >&2; exit 2 ;;
 esac
