@@ -30,8 +30,7 @@ def run_batch(scenes, check_every=64):
     the dict engine.run returns (wall_s: the batch's time loop over the number of cases;
     batch_wall_s, batch_size, batch_blocks_per_case; loop 'batch') or the SimulationError
     that stopped it."""
-    from numba import cuda
-    from numba import config
+    from numba import config, cuda
     from sph.cuda import SCAN_THREADS, CudaBackend, Work, bare
     keys = {batch_key(s) for s in scenes}
     if len(keys) != 1 or None in keys:

@@ -187,7 +187,7 @@ def build(bodies, stamped=False):
         the generation. The blocks must be resident together: the batch launches no
         more than one block per SM."""
         cuda.syncthreads()
-        g = cuda.gridDim.x // w.bar.shape[0]
+        g = group_of(w)[0]
         if g > 1 and cuda.threadIdx.x == 0:
             b = cuda.blockIdx.x // g
             cuda.threadfence()
@@ -261,7 +261,7 @@ def build(bodies, stamped=False):
         offsets[b]:offsets[b + 1], cells cell_offsets[b]:cell_offsets[b + 1], row b of
         the per-case fields), so the cases share launches and nothing else; each
         particle's sums are the one-block loop's, whichever block takes them."""
-        b = cuda.blockIdx.x // (cuda.gridDim.x // w.bar.shape[0])
+        b = cuda.blockIdx.x // group_of(w)[0]
         lo, hi = offsets[b], offsets[b + 1]
         cl, ch = cell_offsets[b], cell_offsets[b + 1]
         mine = Work(w.order[lo:hi], w.cursor[cl:ch], case_view(w.spare, b, lo, hi, cl, ch), w.stamps, w.buf, w.bar)

@@ -64,7 +64,8 @@ def measure(dim=1, count=32, n=None):
          "max_rel_diff_rho": ("case", np.array(diff))},
         coords={"case": [label for label, _ in sweep]},
         attrs={"dim": dim, "scene": SWEEPS[dim], "device": together[0]["device"], "sequential_s": sequential,
-               "batch_s": batched, "blocks_per_case": together[0]["batch_blocks_per_case"], "cases_per_s_alone": count / sequential, "cases_per_s_batched": count / batched,
+               "batch_s": batched, "blocks_per_case": together[0]["batch_blocks_per_case"],
+               "cases_per_s_alone": count / sequential, "cases_per_s_batched": count / batched,
                "speedup": sequential / batched, "first_case_cpu_s": cpu["wall_s"],
                "first_case_card_s": alone[0]["wall_s"], "host_cpu": cpu["device"],
                "statistic": "one run each way: the sum of the lone time loops, and the batch's time loop"})
