@@ -1,7 +1,8 @@
-"""Measured series of the 2D dam break (reference/data: each file's header names its
-source, geometry, units and time scale), in the dimensionless forms the papers use:
-the surge front Z / L against T = t sqrt(2 g / L) (L the column's width), and the wall
-pressure p / (rho g H) against T = t sqrt(g / H) (H the water height)."""
+"""Measured series of the dam breaks (reference/data: each file's header names its
+source, geometry, units and time scale). In 2D, in the dimensionless forms the papers
+use: the surge front Z / L against T = t sqrt(2 g / L) (L the column's width), and the
+wall pressure p / (rho g H) against T = t sqrt(g / H) (H the water height). In 3D,
+SPHERIC test 2 (Kleefsman et al. 2005) in its own units: seconds, pascals, metres."""
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +47,23 @@ def wall_pressure():
         for k in (40, 80, 320):
             out[probe][f"Marrone 2011 delta-SPH, H/dx = {k}"] = (rows["T"], rows[f"p_h{k}"])
     return out
+
+
+KLEEFSMAN = "Kleefsman et al. 2005"
+
+
+def spheric_test2():
+    """{channel: (t in s, value)}: pressures P1..P8 (Pa, gauge) and water heights H1..H4
+    (m) of SPHERIC test 2, every fourth sample of the ~1 kHz record."""
+    rows = _table("dambreak3d_spheric_test2_kleefsman2005_exp.csv")
+    return {name: (np.asarray(rows["t_s"], float), np.asarray(rows[name], float)) for name in rows.dtype.names[1:]}
+
+
+def spheric_test2_peaks():
+    """{channel: (t in s, value)} of each channel's largest sample in the full record
+    (the subsampled series can miss a ~1 ms impact spike)."""
+    rows = _table("dambreak3d_spheric_test2_kleefsman2005_peaks.csv")
+    return {str(r["channel"]): (float(r["t_at_max_s"]), float(r["max_value"])) for r in rows}
 
 
 def taylor_bar():

@@ -2,12 +2,17 @@
 from studies.run import liquid_study
 from studies.run.resume import plan_for
 
+SCENES = {**liquid_study.PLAN, **liquid_study.MORE}
+
 
 def add_parser(sub):
     lq = sub.add_parser("liquids", help="the hydrostatic tank and the 2D dam breaks against their references")
     lq.add_argument("--out", required=True, help="folder for runs/, liquids.nc, summary.md and the figures")
+    lq.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(liquid_study.PLAN),
+                    help="the scenes (default: the 2D ones and the tank; spheric-test2, the 3D dam break, "
+                    "when named)")
     lq.add_argument("--n", type=int, nargs="+", help="particle counts across the column for every scene "
-                    "(default: each scene's H/40, H/80, H/160)")
+                    "(default: each scene's H/40, H/80, H/160; spheric-test2's n = 29, 38, 58)")
     lq.add_argument("--density", nargs="+", choices=liquid_study.DENSITIES, default=list(liquid_study.DENSITIES),
                     help="density methods (default: both; the others run at the middle resolution)")
     lq.add_argument("--backend", default="auto", help="auto | cpu | cuda (default: %(default)s)")
@@ -15,5 +20,6 @@ def add_parser(sub):
 
 
 def _run(args):
-    table = liquid_study.run(args.out, plan_for(args.n, liquid_study.PLAN), tuple(args.density), args.backend)
+    plan = plan_for(args.n, {name: SCENES[name] for name in args.scenes})
+    table = liquid_study.run(args.out, plan, tuple(args.density), args.backend)
     print(liquid_study.markdown(table), end="")

@@ -9,7 +9,12 @@ and its height along the vertical. The liquid starts at rest in hydrostatic equi
 p = rho0 g (H - height), rho from Tait's equation. Reference: the hydrostatic state (exact
 at every time) for the tank at rest; measured series for the dam break (studies.liquids).
 Particles: a square (cubic) lattice of spacing L / n over the liquid, L the column's
-width, each particle's mass its initial density times the cell's volume."""
+width, each particle's mass its initial density times the cell's volume; with `stretch`
+the column's other extents need not be whole numbers of L / n, each axis's spacing the
+nearest that fits, within that fraction of L / n. An obstacle, a box standing in the
+tank, is filled with particles held in place on a lattice of about the same spacing,
+their density and pressure moving with the liquid around them (the dynamic boundary of
+Crespo, Gomez-Gesteira & Dalrymple 2007); it starts dry, at rho0 and no pressure."""
 from dataclasses import dataclass, field
 import math
 
@@ -30,11 +35,13 @@ class Liquid(Problem):
     tank: dict = field(default_factory=dict)    # height (and depth in 3D); its length is the domain
     probes: dict = field(default_factory=dict)  # name: a point [x, (y,) height] (pressure)
     gauges: dict = field(default_factory=dict)  # name: a vertical line at [x(, y)] (water height)
+    obstacle: tuple = ()  # ((lo, hi) of each axis) of a box standing in the tank, or none
 
     kind = "liquid"
-    KEYS = frozenset({"liquid", "column", "tank", "probes", "gauges", "at_rest"})
+    KEYS = frozenset({"liquid", "column", "tank", "probes", "gauges", "at_rest", "obstacle", "stretch"})
     DIMS = (2, 3)
     at_rest: bool = False  # the column fills the tank's floor: the hydrostatic tank
+    stretch: float = 0.0  # how far an axis's spacing may differ from L / n to fit the column
 
     @classmethod
     def from_data(cls, data, common):
@@ -64,8 +71,13 @@ class Liquid(Problem):
         box = [(0.0, b)] + ([(0.0, tank["depth"])] if dim == 3 else []) + [(0.0, tank["height"])]
         probes = _points(data.get("probes", {}), "probes", dim, box)
         gauges = _points(data.get("gauges", {}), "gauges", dim - 1, box[:-1])
+        stretch = data.get("stretch", 0.0)
+        if isinstance(stretch, bool) or not isinstance(stretch, (int, float)) or not 0.0 <= stretch <= 0.1:
+            raise InputError(f"stretch = {stretch!r}: must be a number from 0 to 0.1 (a fraction of L / n)")
+        column_box = [(0.0, column["width"])] + ([(0.0, column["depth"])] if dim == 3 else []) + [(0.0, column["height"])]
+        obstacle = _obstacle(data["obstacle"], dim, box, column_box) if "obstacle" in data else ()
         return cls(liquid=liquid, column=column, tank=tank, probes=probes, gauges=gauges, at_rest=at_rest,
-                   **common)
+                   obstacle=obstacle, stretch=float(stretch), **common)
 
     @property
     def reference(self):
@@ -115,6 +127,14 @@ class Liquid(Problem):
         rho, p = self.hydrostatic(x)
         return np.array([rho, np.zeros_like(rho), p])
 
+    def initial_at(self, pos):
+        """Hydrostatic in the column; elsewhere (an obstacle, dry) rho0 and no pressure."""
+        pos = np.atleast_2d(pos)
+        extents = [self.L] + ([self.column["depth"]] if self.dim == 3 else []) + [self.H]
+        wet = np.all([(q >= 0.0) & (q <= e) for q, e in zip(pos, extents)], axis=0)
+        rho, v, p = self.initial(self.coordinate(pos))
+        return np.array([np.where(wet, rho, self.rho0), v, np.where(wet, p, 0.0)])
+
     def exact(self, x, t):
         if not self.at_rest:
             raise InputError(f"{self.name}: a dam break has no exact solution; its references are the "
@@ -136,17 +156,48 @@ class Liquid(Problem):
         n = method["n"]
         dx = self.spacing(n)
         extents = [self.L] + ([self.column["depth"]] if self.dim == 3 else []) + [self.H]
-        counts = [n] + [round(e / dx) for e in extents[1:]]
+        counts = [n] + [max(1, round(e / dx)) for e in extents[1:]]
         for extent, count, key in zip(extents[1:], counts[1:], ("depth", "height")[-(self.dim - 1):]):
-            if count < 1 or abs(count * dx - extent) > 1e-9 * extent:
-                raise InputError(f"n = {n}: the column's {key} ({extent}) must be a whole number of spacings "
-                                 f"L / n = {dx:g}")
-        axes = [(np.arange(c) + 0.5) * dx for c in counts]
-        pos = np.array([g.ravel() for g in np.meshgrid(*axes, indexing="ij")])
+            if abs(extent / count - dx) > (self.stretch or 1e-9) * dx:
+                within = f"within {self.stretch:.0%} of " if self.stretch else ""
+                raise InputError(f"n = {n}: the column's {key} ({extent}) must be {within}a whole number of "
+                                 f"spacings L / n = {dx:g}")
+        # without stretch every spacing is L / n itself, bit for bit
+        spacings = [e / c for e, c in zip(extents, counts)] if self.stretch else [dx] * self.dim
+        pos = _cells([0.0] * self.dim, spacings, counts)
         rho, _ = self.hydrostatic(pos[-1])
+        held = np.zeros(pos.shape[1], bool)
+        mass = rho * (float(np.prod(spacings)) if self.stretch else dx**self.dim)
+        if self.obstacle:
+            counts = [max(1, round((hi - lo) / dx)) for lo, hi in self.obstacle]
+            spacings = [(hi - lo) / c for (lo, hi), c in zip(self.obstacle, counts)]
+            box = _cells([lo for lo, _ in self.obstacle], spacings, counts)
+            pos = np.hstack([pos, box])
+            held = np.concatenate([held, np.ones(box.shape[1], bool)])
+            mass = np.concatenate([mass, np.full(box.shape[1], self.rho0 * float(np.prod(spacings)))])
         count = pos.shape[1]
-        return Lattice(pos[0], np.full(count, dx), np.zeros(count, bool), rho * dx**self.dim, count, pos[1:],
-                       self.box, np.full(count, dx), ("walls",) * (self.dim - 1))
+        return Lattice(pos[0], np.full(count, dx), held, mass, int(np.sum(~held)), pos[1:],
+                       self.box, np.full(count, dx), ("walls",) * (self.dim - 1), held=bool(held.any()))
+
+
+def _cells(lows, spacings, counts):
+    """The centres (dim, N) of counts[k] cells of spacings[k] from lows[k] along each axis."""
+    axes = [lo + (np.arange(c) + 0.5) * d for lo, d, c in zip(lows, spacings, counts)]
+    return np.array([g.ravel() for g in np.meshgrid(*axes, indexing="ij")])
+
+
+def _obstacle(data, dim, tank, column):
+    """((lo, hi) of each axis) of the obstacle table {lo = [...], hi = [...]}: inside the
+    tank, standing clear of the column."""
+    if not isinstance(data, dict) or set(data) != {"lo", "hi"}:
+        raise InputError(f"obstacle = {data!r}: must be a table with lo and hi, each a list of {dim} numbers")
+    corners = _points(data, "obstacle", dim, tank)
+    box = tuple(zip(corners["lo"], corners["hi"]))
+    if any(hi <= lo for lo, hi in box):
+        raise InputError(f"obstacle = {data!r}: hi must exceed lo along every axis")
+    if all(lo < c_hi and hi > c_lo for (lo, hi), (c_lo, c_hi) in zip(box, column)):
+        raise InputError(f"obstacle = {data!r}: must stand clear of the water column {[list(b) for b in column]}")
+    return box
 
 
 def _points(data, key, dim, box):

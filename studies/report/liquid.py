@@ -5,6 +5,7 @@ import numpy as np
 
 from reference import experiments
 from studies.io.solution import positions
+from studies.report import spheric
 
 # the first impact at Buchner's P1: T = t sqrt(g / H) from the surge's arrival (2.3 in
 # the experiment) to before the plunging jet's return (past 4.5)
@@ -101,6 +102,8 @@ def summary(sol, problem):
         lines.append(f"pressure against rho0 g (H - height), deeper than 2 spacings: largest {e['p_max']:.2%}, "
                      f"median {e['p_median']:.2%}, noise {e['p_noise']:.2%} of rho0 g H; largest drift {e['drift_max']:.3f} spacings "
                      f"({e['drift_max_deep']:.3f} deeper than 2 spacings)")
+    elif spheric.covers(problem):
+        lines += spheric.summary_lines(sol, problem)
     elif "p_P1" in sol:
         for probe in problem.probes:
             e = peak_errors(sol, probe)
@@ -125,6 +128,8 @@ def figure(solutions, problem, path):
 
     from studies.io.atomic import replacing
 
+    if spheric.covers(problem):
+        return spheric.figure(solutions, problem, path)
     probes = list(problem.probes) if not problem.at_rest and problem.probes else []
     gauges = list(problem.gauges) if not problem.at_rest and not probes else []
     panels = max(1, len(probes)) + len(gauges)

@@ -4,6 +4,7 @@ times (t = 0 and t_end included), and the liquid's constants as attributes."""
 import numpy as np
 
 from sph import engine
+from sph.state import HELD
 from studies import scenes
 from studies.run import particles
 from studies.run.probes import Recorder
@@ -18,7 +19,8 @@ def run_liquid(problem, method, backend="auto", frames=FRAMES, on_frame=None):
     sees each sampled state too (an animation)."""
     scene = scenes.build(problem, method)
     recorder = Recorder(problem, scene, problem.spacing(method["n"]))
-    start = {"kind": np.zeros(scene.n, np.int32), "pos": scene.pos, "m": scene.m, "rho": scene.rho,
+    kind = np.zeros(scene.n, np.int32) if scene.held is None else np.where(scene.held, HELD, 0).astype(np.int32)
+    start = {"kind": kind, "pos": scene.pos, "m": scene.m, "rho": scene.rho,
              "p": engine.eos_host(scene, scene.rho, scene.e)[0], "t": 0.0}
     recorder(start)
 
@@ -44,4 +46,4 @@ def run_liquid(problem, method, backend="auto", frames=FRAMES, on_frame=None):
     outside = np.any((pos < bounds[:, :1]) | (pos > bounds[:, 1:]), axis=0)
     return sol.assign_attrs(g=problem.g, rho0=problem.rho0, H=problem.H, L=problem.L, c0=problem.c0, dx=dx,
                             drift_max=float(np.max(drift)), drift_max_deep=float(np.max(drift[deep])),
-                            escaped=int(outside.sum())), result
+                            escaped=int(outside.sum()), in_obstacle=recorder.in_obstacle), result

@@ -11,6 +11,7 @@ from studies import scenes
 from studies.io.atomic import replacing
 from studies.io.solution import write_netcdf
 from studies.report import liquid as report
+from studies.report import spheric
 from studies.run.liquid import run_liquid
 from studies.run.resume import run_cases
 
@@ -18,6 +19,9 @@ from studies.run.resume import run_cases
 # n = 20, 40, 80 across Koshizuka & Oka's column (half as wide as high) and 40, 80, 160
 # across Buchner's (twice as wide as high); the tank's n = 20, 40, 80 is 20 to 80 across 1 m
 PLAN = {"hydrostatic-2d": (20, 40, 80), "dam-break-2d": (20, 40, 80), "dam-break-2d-buchner": (40, 80, 160)}
+# the 3D dam break on a box, run when asked for (--scenes): 9,000 to 70,000 particles on
+# a CPU; a card's 1.1 million is n = 145
+MORE = {"spheric-test2": (29, 38, 58)}
 DENSITIES = ("continuity", "summation")
 
 
@@ -56,7 +60,7 @@ def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print):
 
 METRICS = ("n_particles", "steps", "wall_s", "mass_drift", "escaped", "p_max", "p_median", "p_noise",
            "drift_max", "drift_max_deep", "front_ko", "front_ko_mean", "front_mps", "front_mm_mean",
-           "peak_T", "peak_p", "peak_T_error", "peak_p_error")
+           "peak_T", "peak_p", "peak_T_error", "peak_p_error", "h2_rms", "h4_rms", "in_obstacle")
 
 
 def summarize(solutions):
@@ -70,6 +74,11 @@ def summarize(solutions):
             e = report.hydrostatic(sol)
             row.update(p_max=e["p_max"], p_median=e["p_median"], p_noise=e["p_noise"], drift_max=e["drift_max"],
                        drift_max_deep=e["drift_max_deep"])
+        elif name in spheric.SCENES:
+            e = spheric.impact_peak(sol, "P1")
+            row.update(peak_T=e["run"][0], peak_p=e["run"][1], peak_T_error=e["time_error"],
+                       peak_p_error=e["value_error"], h2_rms=spheric.gauge_error(sol, "H2"),
+                       h4_rms=spheric.gauge_error(sol, "H4"), in_obstacle=sol.attrs["in_obstacle"])
         elif "p_P1" in sol:
             e = report.peak_errors(sol, "P1")
             row.update(peak_T=e["run"][0], peak_p=e["run"][1], peak_T_error=e["time_error"],
@@ -98,6 +107,10 @@ def markdown(table):
             result = (f"p error (deeper than 2 dx): largest {r['p_max']:.2%}, median {r['p_median']:.2%}, "
                       f"noise {r['p_noise']:.2%} of rho0 g H; drift {r['drift_max']:.3f} dx "
                       f"({r['drift_max_deep']:.3f} deep)")
+        elif np.isfinite(r["h2_rms"]):
+            result = (f"H2, H4 RMS {r['h2_rms']:.1%}, {r['h4_rms']:.1%} of the measured over 2 s; P1 first peak "
+                      f"{r['peak_p']:.0f} Pa at {r['peak_T']:.3f} s: peak {r['peak_p_error']:.1%}, time "
+                      f"{r['peak_T_error']:.1%} from Kleefsman; in the box {r['in_obstacle']:.0f}")
         elif np.isfinite(r["peak_T"]):
             result = (f"P1 first peak T = {r['peak_T']:.3f}, p/(rho g H) = {r['peak_p']:.3f}: "
                       f"time {r['peak_T_error']:.1%}, peak {r['peak_p_error']:.1%} from Buchner")

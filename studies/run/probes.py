@@ -7,7 +7,10 @@ support around it, sum_j p_j W_j V_j / sum_j W_j V_j, so that a point on a wall,
 liquid on one side only, reads the liquid beside it. Water height along a line: the
 highest point where the liquid's kernel sum, sum_j V_j W_j, is at least one half (the
 free surface lies where the support is half filled). Front: the largest x of the liquid
-plus half a spacing, so that it starts at the column's width."""
+plus half a spacing, so that it starts at the column's width. With an obstacle, the most
+liquid particles found in any frame past its outer layer of held particles, half a
+spacing inside its faces (none may get through; a surge pressed against a face dents
+the liquid's own surface a little into that half spacing)."""
 import numba
 import numpy as np
 from scipy.spatial import cKDTree
@@ -41,6 +44,7 @@ class Recorder:
         self.t, self.front = [], []
         self.p = {k: [] for k in problem.probes}
         self.height = {k: [] for k in problem.gauges}
+        self.in_obstacle = 0
 
     def __call__(self, frame):
         liquid = frame["kind"] == 0
@@ -50,6 +54,11 @@ class Recorder:
         reach = SUPPORT * self.h
         self.t.append(float(frame["t"]))
         self.front.append(float(pos[0].max()) + 0.5 * self.dx)
+        if self.problem.obstacle:
+            half = 0.5 * self.dx
+            inside = np.all([(q > lo + half) & (q < hi - half) for q, (lo, hi) in zip(pos, self.problem.obstacle)],
+                            axis=0)
+            self.in_obstacle = max(self.in_obstacle, int(inside.sum()))
         for name, point in self.problem.probes.items():
             near = tree.query_ball_point(point, reach)
             w = self.weights(np.linalg.norm(pos[:, near].T - np.asarray(point), axis=1), 1.0 / self.h) * volume[near]

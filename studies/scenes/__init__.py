@@ -172,8 +172,8 @@ def build(problem, method, name=None):
     boundary, domain = method["boundary"], problem.domain
     if boundary == "buffer" and lat.transverse is not None and not lat.frozen.any():
         boundary = "free"  # a radial problem's free edges: its gas is cold, nothing comes in
-    if lat.held:  # a clamp's held particles among free ends
-        boundary = "free"
+    if lat.held:  # held particles (a clamp among free ends, an obstacle in a tank)
+        boundary = "free" if boundary == "buffer" else boundary
     elif lat.frozen.any():  # buffer ends: open boundaries at the fluid's initial extent
         half = 0.5 * lat.axis_spacing[~lat.frozen]
         boundary = "open"

@@ -60,6 +60,11 @@ CASES = [
     (["run", "dam-break-2d-buchner", "--n", "41"], "n = 41: the column's height (0.6) must be a whole number"),
     (["run", "wide.toml"], "column.width = 1.0: the column must fit the tank"),
     (["run", "probe.toml"], "probes.P1 = [9.0, 0.16]: must lie in the tank"),
+    (["run", "box-in-column.toml"], "must stand clear of the water column"),
+    (["run", "box-outside.toml"], "obstacle.hi = [2.5565, 0.698, 1.5]: must lie in the tank"),
+    (["run", "box-flat.toml"], "hi must exceed lo along every axis"),
+    (["run", "stretch.toml"], "stretch = 0.5: must be a number from 0 to 0.1"),
+    (["run", "spheric-test2", "--n", "12"], "n = 12: the column's height (0.55) must be within 5% of a whole"),
     (["run", "dam-break-2d", "--map", "a.png"], "--map: not for a liquid scene"),
     (["run", "dam-break-2d", "--animate", "a.mp4"], "--animate = 'a.mp4': the animation is a GIF"),
     (["run", "hydrostatic-2d", "--n", "2"], "a walled axis needs >= 2 kernel supports"),
@@ -93,6 +98,13 @@ def folder(tmp_path, monkeypatch):
     (tmp_path / "wide.toml").write_text(dam.replace("width = 0.146", "width = 1.0"))
     buchner = (problems / "dam-break-2d-buchner.toml").read_text()
     (tmp_path / "probe.toml").write_text(buchner.replace("P1 = [3.2196, 0.16]", "P1 = [9.0, 0.16]"))
+    spheric = (problems / "spheric-test2.toml").read_text()
+    box = "lo = [2.3955, 0.295, 0.0], hi = [2.5565, 0.698, 0.161]"
+    for name, new in (("box-in-column", "lo = [1.0, 0.295, 0.0], hi = [1.5, 0.698, 0.161]"),
+                      ("box-outside", "lo = [2.3955, 0.295, 0.0], hi = [2.5565, 0.698, 1.5]"),
+                      ("box-flat", "lo = [2.3955, 0.295, 0.0], hi = [2.3955, 0.698, 0.161]")):
+        (tmp_path / f"{name}.toml").write_text(spheric.replace(box, new))
+    (tmp_path / "stretch.toml").write_text(spheric.replace("stretch = 0.05", "stretch = 0.5"))
     monkeypatch.chdir(tmp_path)
     return tmp_path
 

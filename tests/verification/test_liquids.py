@@ -6,9 +6,13 @@ Koshizuka & Oka's MPS front (numerical, inviscid as this) within 5%; the experim
 which every inviscid run outpaces (the gate's opening and the floor's friction are not in
 the model), within 15% on average. The full resolutions: `sph-verify liquids`, in
 reports/liquids (docs/results.md)."""
+import dataclasses
+
 import numpy as np
 import pytest
 
+from sph.kernels import SUPPORT
+from sph.state import HELD
 from studies import problems, scenes
 from studies.report import liquid as report
 from studies.run.liquid import run_liquid
@@ -62,3 +66,37 @@ def test_a_run_carries_the_probe_series_and_the_liquid_constants(dam):
     T, Z = report.front(dam)
     wet = dam["h_middle"].values > 0
     assert not wet[Z < 1.9].any() and wet[Z > 2.2].all()
+
+
+@pytest.fixture(scope="module")
+def dam_on_a_box():
+    """Koshizuka & Oka's column running into a box on the floor (5 x 4 held particles,
+    the dynamic boundary of the 3D SPHERIC test 2), with a probe on the box's face and a
+    gauge just before it."""
+    problem, method = scenes.method_for("dam-break-2d", {"n": 20})
+    problem = dataclasses.replace(problem, obstacle=((0.36, 0.40), (0.0, 0.03)), probes={"face": (0.36, 0.01)},
+                                  gauges={"before": (0.34,)}, t_end=0.35)
+    sol, result = run_liquid(problem, method, backend="cpu", frames=100)
+    return problem, sol, result
+
+
+def test_no_liquid_gets_into_a_box_and_the_box_stays_put(dam_on_a_box):
+    problem, sol, result = dam_on_a_box
+    held = result["state"]["kind"] == HELD
+    assert held.sum() == 20 and sol.attrs["n_fluid"] == 20 * 40
+    start = scenes.build(problem, scenes.method_for("dam-break-2d", {"n": 20})[1])
+    np.testing.assert_array_equal(result["state"]["pos"][:, held], start.pos[:, start.held])
+    assert sol.attrs["in_obstacle"] == 0 and sol.attrs["escaped"] == 0 and sol.attrs["mass_drift"] == 0.0
+    assert sol["front_x"].values[-1] > 0.5  # the surge went over the box and on
+
+
+def test_the_box_face_holds_at_least_the_water_standing_against_it(dam_on_a_box):
+    """Dry until the surge comes within a support; then, as the water piles up against
+    the face, at least its hydrostatic pressure rho0 g (h - z) with h the depth just
+    before the box (Bernoulli: the stopped stream adds rho0 u^2 / 2 to it)."""
+    problem, sol, _ = dam_on_a_box
+    p, h, front = sol["p_face"].values, sol["h_before"].values, sol["front_x"].values
+    reach = SUPPORT * float(sol["h"].max())
+    assert np.all(p[front < 0.36 - reach] == 0.0)
+    later = sol["time"].values > 0.25
+    assert np.all(p[later] >= problem.rho0 * problem.g * (h[later] - 0.01))
