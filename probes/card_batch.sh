@@ -3,7 +3,8 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 21 (the batch with a group of blocks a case, issue 38, ~600 s;
-# probes/batch_speed.py is its first step alone, for a short call).
+# probes/batch_speed.py is its first step alone, for a short call); part 22 (SPHERIC test
+# 2 at up to 1.1 million particles, issue 36, ~500 s).
 # Part 20 (the Taylor bar with johnson-cook, ~200 s)
 # and parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
 # (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
@@ -276,5 +277,17 @@ bb 120 2 64 batch2d_64
 bb 120 2 16 batch2d_16
 bb 120 1 32 batch1d_32
 ;;
-*) echo "card_batch.sh: part must be 0 to 21, not '$1'" >&2; exit 2 ;;
+22)
+# SPHERIC test 2 (issue 36): MARIN's 3D dam break on a box at n = 58, 116 and 145 (70,000,
+# 570,000 and 1.1 million particles, the issue's >= 1e6), continuity density; the runs'
+# Solutions stay in /tmp (the finest is ~100 MB), the table and figure come back
+# each call resumes the coarser runs from /tmp/st2/runs, so the table holds every n done
+ns=""
+for run in 58:150 116:200 145:240; do
+  IFS=: read -r n limit <<< "$run"; ns="$ns $n"
+  (time timeout $limit python3 -m studies.cli liquids --out /tmp/st2 --scenes spheric-test2 --n $ns --density continuity --backend cuda) > $OUT/spheric_$n.log 2>&1
+  cp /tmp/st2/summary.md $OUT/spheric_summary.md; cp /tmp/st2/liquids.nc $OUT/spheric_liquids.nc; cp /tmp/st2/spheric-test2.png $OUT/; snap
+done
+;;
+*) echo "card_batch.sh: part must be 0 to 22, not '$1'" >&2; exit 2 ;;
 esac

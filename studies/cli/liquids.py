@@ -6,7 +6,7 @@ SCENES = {**liquid_study.PLAN, **liquid_study.MORE}
 
 
 def add_parser(sub):
-    lq = sub.add_parser("liquids", help="the hydrostatic tank and the 2D dam breaks against their references")
+    lq = sub.add_parser("liquids", help="the hydrostatic tank and the dam breaks against their references")
     lq.add_argument("--out", required=True, help="folder for runs/, liquids.nc, summary.md and the figures")
     lq.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(liquid_study.PLAN),
                     help="the scenes (default: the 2D ones and the tank; spheric-test2, the 3D dam break, "

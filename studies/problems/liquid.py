@@ -74,7 +74,8 @@ class Liquid(Problem):
         stretch = data.get("stretch", 0.0)
         if isinstance(stretch, bool) or not isinstance(stretch, (int, float)) or not 0.0 <= stretch <= 0.1:
             raise InputError(f"stretch = {stretch!r}: must be a number from 0 to 0.1 (a fraction of L / n)")
-        column_box = [(0.0, column["width"])] + ([(0.0, column["depth"])] if dim == 3 else []) + [(0.0, column["height"])]
+        column_box = ([(0.0, column["width"])] + ([(0.0, column["depth"])] if dim == 3 else [])
+                      + [(0.0, column["height"])])
         obstacle = _obstacle(data["obstacle"], dim, box, column_box) if "obstacle" in data else ()
         return cls(liquid=liquid, column=column, tank=tank, probes=probes, gauges=gauges, at_rest=at_rest,
                    obstacle=obstacle, stretch=float(stretch), **common)

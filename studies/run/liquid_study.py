@@ -110,7 +110,7 @@ def markdown(table):
         elif np.isfinite(r["h2_rms"]):
             result = (f"H2, H4 RMS {r['h2_rms']:.1%}, {r['h4_rms']:.1%} of the measured over 2 s; P1 first peak "
                       f"{r['peak_p']:.0f} Pa at {r['peak_T']:.3f} s: peak {r['peak_p_error']:.1%}, time "
-                      f"{r['peak_T_error']:.1%} from Kleefsman; in the box {r['in_obstacle']:.0f}")
+                      f"{r['peak_T_error']:.1%} from Kleefsman; past the box's outer layer {r['in_obstacle']:.0f}")
         elif np.isfinite(r["peak_T"]):
             result = (f"P1 first peak T = {r['peak_T']:.3f}, p/(rho g H) = {r['peak_p']:.3f}: "
                       f"time {r['peak_T_error']:.1%}, peak {r['peak_p_error']:.1%} from Buchner")
