@@ -136,6 +136,9 @@ def draw(pos, values, spacing, t, problem, label, path=None, limits=None):
             actor.mapper.scale_array = "radius"
         box = pv.Box(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], cut if dim == 3 else hi[2]))
         plotter.add_mesh(box.outline(), color="black", line_width=2)
+        if getattr(problem, "obstacle", ()):  # a liquid's box, drawn solid (its particles are not the liquid's)
+            ob = problem.obstacle + (((-1e-3 * extent, -1e-3 * extent),) if dim == 2 else ())
+            plotter.add_mesh(pv.Box(bounds=tuple(q for pair in ob for q in pair)), color="silver")
         front = exact_front(problem, t)
         caption = f"{problem.name}, {label}, t = {t:.4g}"
         if front is not None:
