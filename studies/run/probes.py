@@ -6,7 +6,8 @@ Pressure at a point: the kernel-weighted (Shepard) mean of the liquid's pressure
 support around it, sum_j p_j W_j V_j / sum_j W_j V_j, so that a point on a wall, with
 liquid on one side only, reads the liquid beside it. Water height along a line: the
 highest point where the liquid's kernel sum, sum_j V_j W_j, is at least one half (the
-free surface lies where the support is half filled). Front: the largest x of the liquid
+free surface lies where the support is half filled) of the water standing on the floor,
+a jet or sheet in the air above it apart. Front: the largest x of the liquid
 plus half a spacing, so that it starts at the column's width. With an obstacle, the most
 liquid particles found in any frame past its outer layer of held particles, half a
 spacing inside its faces (none may get through; a surge pressed against a face dents
@@ -72,8 +73,18 @@ class Recorder:
                 if near:
                     r = np.linalg.norm(pos[:, near].T - line[k], axis=1)
                     filled[k] = np.sum(self.weights(r, 1.0 / self.h) * volume[near])
-            wet = np.flatnonzero(filled >= 0.5)
-            self.height[name].append(float(self.heights[wet[-1]]) if wet.size else 0.0)
+            self.height[name].append(self._standing(filled >= 0.5))
+
+    def _standing(self, wet):
+        """The top of the water standing on the floor along a gauge's line: of the wet run
+        that starts within a smoothing length of the floor (the floor's own point sees a
+        half-empty support), the highest point; 0 without one. A jet or a sheet in the air
+        above it is not the water's height."""
+        if not wet.any() or self.heights[np.argmax(wet)] > self.h:
+            return 0.0
+        low = int(np.argmax(wet))
+        dry = np.flatnonzero(~wet[low:])
+        return float(self.heights[low + dry[0] - 1 if dry.size else wet.size - 1])
 
     def series(self):
         """{name: (("time",), values)} and the time coordinate."""

@@ -59,3 +59,18 @@ def test_the_2d_scenes_keep_their_lattice_bit_for_bit():
                                                             indexing="ij")])
         np.testing.assert_array_equal(scene.pos, expect)
         np.testing.assert_array_equal(scene.m, scene.rho * dx**2)
+
+
+def test_a_gauge_reads_the_water_standing_on_the_floor_not_a_sheet_above_it():
+    from studies.run.probes import Recorder
+    problem, method = scenes.method_for("dam-break-2d", {"n": 20})
+    recorder = Recorder(problem, scenes.build(problem, method), problem.spacing(20))
+    z = recorder.heights
+    below = z <= 0.05
+    sheet = (z >= 0.2) & (z <= 0.25)
+    # the floor's own point half filled (dry), wet to 0.05, a sheet in the air at 0.2-0.25
+    wet = (below & (z > 0.0)) | sheet
+    assert recorder._standing(wet) == pytest.approx(z[below][-1])
+    assert recorder._standing(sheet) == 0.0  # a jet over a dry floor
+    assert recorder._standing(np.zeros(z.size, bool)) == 0.0
+    assert recorder._standing(np.ones(z.size, bool)) == z[-1]
