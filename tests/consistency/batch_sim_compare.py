@@ -29,7 +29,8 @@ def main():
     for n, s, got in zip(SIZES, built, together):
         alone = engine.run(s, backend="cuda", check_every=4)
         cpu = engine.run(s, backend="cpu", check_every=4)
-        out[n] = {"steps": [cpu["steps"], alone["steps"], got["steps"]], "batch_size": got["batch_size"]}
+        out[n] = {"steps": [cpu["steps"], alone["steps"], got["steps"]], "batch_size": got["batch_size"],
+                  "blocks_per_case": got["batch_blocks_per_case"]}
         for label, ref in (("batch_vs_alone", alone), ("cuda_vs_cpu", cpu)):
             other = got if label == "batch_vs_alone" else alone
             out[n][label] = max(float(np.max(np.abs(ref["state"][k] - other["state"][k])

@@ -21,7 +21,7 @@ def test_batched_cases_match_lone_runs(result):
     steps = [r["steps"][2] for r in result.values()]
     assert len(set(steps)) == 3  # each case kept its own time step
     for n, r in result.items():
-        assert r["batch_size"] == 3
+        assert r["batch_size"] == 3 and r["blocks_per_case"] == 1  # the simulator's group
         assert r["steps"][0] == r["steps"][1] == r["steps"][2] > 1, n
         assert r["batch_vs_alone"] <= 1e-12, n
         assert r["cuda_vs_cpu"] <= 1e-12, n
