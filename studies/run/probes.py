@@ -14,7 +14,6 @@ spacing inside its faces (none may get through; a surge pressed against a face d
 the liquid's own surface a little into that half spacing)."""
 import numba
 import numpy as np
-from scipy.spatial import cKDTree
 
 from sph.kernels import SUPPORT, make_kernel
 
@@ -30,6 +29,16 @@ def _weights(kernel, dim):
         return out
 
     return weights
+
+
+def _within(pos, centre, reach):
+    """Indices of the particles within `reach` of `centre` along every axis of pos: first
+    along x alone, then the few left along the others (a million particles' full test
+    took 30 ms a probe)."""
+    near = np.flatnonzero(np.abs(pos[0] - centre[0]) <= reach)
+    for k in range(1, len(centre)):
+        near = near[np.abs(pos[k, near] - centre[k]) <= reach]
+    return near
 
 
 class Recorder:
@@ -50,8 +59,6 @@ class Recorder:
     def __call__(self, frame):
         liquid = frame["kind"] == 0
         pos = frame["pos"][:, liquid]
-        volume = frame["m"][liquid] / frame["rho"][liquid]
-        tree = cKDTree(pos.T)
         reach = SUPPORT * self.h
         self.t.append(float(frame["t"]))
         self.front.append(float(pos[0].max()) + 0.5 * self.dx)
@@ -60,19 +67,21 @@ class Recorder:
             inside = np.all([(q > lo + half) & (q < hi - half) for q, (lo, hi) in zip(pos, self.problem.obstacle)],
                             axis=0)
             self.in_obstacle = max(self.in_obstacle, int(inside.sum()))
+        volume = frame["m"][liquid] / frame["rho"][liquid]
+        pressure = frame["p"][liquid]
         for name, point in self.problem.probes.items():
-            near = tree.query_ball_point(point, reach)
-            w = self.weights(np.linalg.norm(pos[:, near].T - np.asarray(point), axis=1), 1.0 / self.h) * volume[near]
+            near = _within(pos, point, reach)
+            w = self.weights(np.linalg.norm(pos[:, near] - np.asarray(point)[:, None], axis=0), 1.0 / self.h)
+            w *= volume[near]
             total = np.sum(w)
-            self.p[name].append(float(np.sum(w * frame["p"][liquid][near]) / total) if total > 0 else 0.0)
+            self.p[name].append(float(np.sum(w * pressure[near]) / total) if total > 0 else 0.0)
         for name, where in self.problem.gauges.items():
-            line = np.column_stack([np.broadcast_to(np.asarray(where), (self.heights.size, self.dim - 1)),
-                                    self.heights])
-            filled = np.zeros(self.heights.size)
-            for k, near in enumerate(tree.query_ball_point(line, reach)):
-                if near:
-                    r = np.linalg.norm(pos[:, near].T - line[k], axis=1)
-                    filled[k] = np.sum(self.weights(r, 1.0 / self.h) * volume[near])
+            # every height of the line at once, over the column of particles within a
+            # support of it (a million-particle frame took ~0.4 s height by height)
+            near = _within(pos[:-1], where, reach)
+            across = np.sum((pos[:-1, near] - np.asarray(where)[:, None]) ** 2, axis=0)
+            r = np.sqrt(across[None, :] + (pos[-1, near][None, :] - self.heights[:, None]) ** 2)
+            filled = (self.weights(r.ravel(), 1.0 / self.h).reshape(r.shape) * volume[near]).sum(axis=1)
             self.height[name].append(self._standing(filled >= 0.5))
 
     def _standing(self, wet):
