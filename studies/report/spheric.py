@@ -58,12 +58,9 @@ def summary_lines(sol, problem):
 def figure(solutions, problem, path):
     """Water heights H1-H4 and pressures P1 and P3 against the measured series, one
     curve per labelled Solution."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from studies.report import plots
 
-    from studies.io.atomic import replacing
-
+    plt = plots.pyplot()
     measured = experiments.spheric_test2()
     panels = list(problem.gauges) + ["P1", "P3"]
     fig, axes = plt.subplots(2, 3, figsize=(15, 8))
@@ -85,8 +82,4 @@ def figure(solutions, problem, path):
         ax.set(xlabel="t (s)", xlim=(0.0, problem.t_end))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-    return path
+    return plots.save(fig, path)

@@ -54,3 +54,9 @@ def test_the_gauges_are_where_the_record_has_them():
     assert wet["H1"] < wet["H2"] < wet["H3"]
     for gauge, x in (("H1", 1.488), ("H2", 0.992), ("H3", 0.496), ("H4", 2.638)):
         assert problem.gauges[gauge][0] == pytest.approx(3.22 - x)
+
+
+def test_the_figure_is_written(tmp_path):
+    from studies.report import liquid
+    path = liquid.figure({"the record": record_as_run()}, problems.load("spheric-test2"), tmp_path / "st2.png")
+    assert path.stat().st_size > 10_000 and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
