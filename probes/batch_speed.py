@@ -24,7 +24,7 @@ def main(count=32, n=None):
     for _ in range(3):
         together = batch.run_batch(built)
         wall = together[0]["batch_wall_s"]
-        print(f"batched {wall:.4f} s, {together[0].get('batch_blocks_per_case', 1)} blocks a case: "
+        print(f"batched {wall:.4f} s, {together[0]['batch_blocks_per_case']} blocks a case: "
               f"{sequential / wall:.2f}x", flush=True)
     diff = max(float(np.max(np.abs(a["state"]["rho"] - b["state"]["rho"])) / np.max(a["state"]["rho"]))
                for a, b in zip(alone, together))

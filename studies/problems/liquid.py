@@ -101,6 +101,11 @@ class Liquid(Problem):
         return self.column["width"]
 
     @property
+    def extents(self):
+        """The column's width, (depth,) and height, along the axes."""
+        return [self.L] + ([self.column["depth"]] if self.dim == 3 else []) + [self.H]
+
+    @property
     def c0(self):
         return self.liquid["sound"] * math.sqrt(self.g * self.H)
 
@@ -131,8 +136,7 @@ class Liquid(Problem):
     def initial_at(self, pos):
         """Hydrostatic in the column; elsewhere (an obstacle, dry) rho0 and no pressure."""
         pos = np.atleast_2d(pos)
-        extents = [self.L] + ([self.column["depth"]] if self.dim == 3 else []) + [self.H]
-        wet = np.all([(q >= 0.0) & (q <= e) for q, e in zip(pos, extents)], axis=0)
+        wet = np.all([(q >= 0.0) & (q <= e) for q, e in zip(pos, self.extents)], axis=0)
         rho, v, p = self.initial(self.coordinate(pos))
         return np.array([np.where(wet, rho, self.rho0), v, np.where(wet, p, 0.0)])
 
@@ -156,7 +160,7 @@ class Liquid(Problem):
         no_auto_domain(method, "")
         n = method["n"]
         dx = self.spacing(n)
-        extents = [self.L] + ([self.column["depth"]] if self.dim == 3 else []) + [self.H]
+        extents = self.extents
         counts = [n] + [max(1, round(e / dx)) for e in extents[1:]]
         for extent, count, key in zip(extents[1:], counts[1:], ("depth", "height")[-(self.dim - 1):]):
             if abs(extent / count - dx) > (self.stretch or 1e-9) * dx:

@@ -121,15 +121,15 @@ def summary(sol, problem):
 def figure(solutions, problem, path):
     """The figure of a liquid problem, one curve per labelled Solution: hydrostatic
     pressure against height, the surge front against the experiments, or the pressure at
-    each probe against Buchner's and Marrone's."""
+    each probe against Buchner's and Marrone's (SPHERIC test 2: studies.report.spheric)."""
+    if spheric.covers(problem):
+        return spheric.figure(solutions, problem, path)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from studies.io.atomic import replacing
 
-    if spheric.covers(problem):
-        return spheric.figure(solutions, problem, path)
     probes = list(problem.probes) if not problem.at_rest and problem.probes else []
     gauges = list(problem.gauges) if not problem.at_rest and not probes else []
     panels = max(1, len(probes)) + len(gauges)

@@ -89,9 +89,9 @@ class Recorder:
         that starts within a smoothing length of the floor (the floor's own point sees a
         half-empty support), the highest point; 0 without one. A jet or a sheet in the air
         above it is not the water's height."""
-        if not wet.any() or self.heights[np.argmax(wet)] > self.h:
-            return 0.0
         low = int(np.argmax(wet))
+        if not wet[low] or self.heights[low] > self.h:
+            return 0.0
         dry = np.flatnonzero(~wet[low:])
         return float(self.heights[low + dry[0] - 1 if dry.size else wet.size - 1])
 
