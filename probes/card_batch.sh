@@ -283,9 +283,15 @@ bb 120 1 32 batch1d_32
 # 570,000 and 1.1 million particles, the issue's >= 1e6), continuity density; the runs'
 # Solutions stay in /tmp (the finest is ~100 MB), the table and figure come back
 # each call resumes the coarser runs from /tmp/st2/runs, so the table holds every n done
-# the issue's >= 1e6 first (n = 145 alone, ~200 s with the compile), then 116 and 58
+# the issue's >= 1e6 first (n = 145 alone), then 116 and 58
+# (2026-12-24: none of the three finished in 330, 150 and 90 s on an H200, and none said how
+# far it got: the study now prints a pace line every 30 s, unbuffered, and n = 145 takes
+# the call's ${LIMIT22:-330} s alone where LIMIT22 is set)
+export PYTHONUNBUFFERED=1
 ns=""
-for run in 145:330 116:150 58:90; do
+runs="145:330 116:150 58:90"
+[ -n "${LIMIT22:-}" ] && runs="145:$LIMIT22"
+for run in $runs; do
   IFS=: read -r n limit <<< "$run"; ns="$ns $n"
   (time timeout $limit python3 -m studies.cli liquids --out /tmp/st2 --scenes spheric-test2 --n $ns --density continuity --backend cuda) > $OUT/spheric_$n.log 2>&1
   cp /tmp/st2/summary.md $OUT/spheric_summary.md; cp /tmp/st2/liquids.nc $OUT/spheric_liquids.nc; cp /tmp/st2/spheric-test2.png $OUT/; snap

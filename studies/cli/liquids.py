@@ -21,5 +21,5 @@ def add_parser(sub):
 
 def _run(args):
     plan = plan_for(args.n, {name: SCENES[name] for name in args.scenes})
-    table = liquid_study.run(args.out, plan, tuple(args.density), args.backend)
+    table = liquid_study.run(args.out, plan, tuple(args.density), args.backend, stream=lambda line: print(line, flush=True))
     print(liquid_study.markdown(table), end="")

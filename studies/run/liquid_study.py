@@ -42,12 +42,12 @@ def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print):
     todo = [((name, n, density), runs / f"{name}-n{n}-{density}.nc", f"{name} n = {n}, {density} density")
             for name, n, density in cases(plan, densities)]
 
-    def run_one(key):
+    def run_one(key, pace):
         name, n, density = key
         problem, method = scenes.method_for(name, {"n": n})
         if density != "continuity":  # diffusion acts on continuity density alone
             method = dict(method, terms=[t for t in method["terms"] if t != "density-diffusion"])
-        return run_liquid(problem, scenes.with_density(method, density), backend=backend)[0]
+        return run_liquid(problem, scenes.with_density(method, density), backend=backend, pace=pace)[0]
 
     solutions = run_cases(todo, stream, run_one)
     table = summarize(solutions)
