@@ -15,6 +15,9 @@ from sph.neighbours import make_search
 from sph.state import PERMUTED, record
 
 ADAPTIVE = ("summation-density", "momentum", "energy", "monaghan-viscosity", "adaptive-h")
+# sod-adaptive-switch's terms: its verification and the adaptive-h unit tests compile the
+# same loops; between particles at rest the viscosity adds exactly 0
+ADAPTIVE_AT_REST = ADAPTIVE + ("viscosity-switch",)
 
 
 def _scene(pos, h, modes):
@@ -90,7 +93,7 @@ def test_adaptive_density_across_a_hundredfold_jump_in_spacing_matches_all_pairs
     m = np.concatenate([np.full(300, 0.001), np.full(n - 300, 0.1)])
     scene = engine.Scene(pos=x[None, :], vel=np.zeros((1, n)), rho=np.ones(n), e=np.ones(n), m=m,
                          h=1.2 * m, gamma=1.4, t_end=1.0, domain=(0.0, 3.3), boundary="free",
-                         terms=("summation-density", "momentum", "energy", "adaptive-h"), eta=1.2)
+                         terms=ADAPTIVE_AT_REST, eta=1.2)
     host = engine.initial_state(scene)
     assert host["grid_i"][2] >= 6  # levels enough for the hundredfold range
     be = CpuBackend(engine.compiled_bodies(scene), n)

@@ -63,11 +63,12 @@ def brute_force(scene, boundary, conductivity=False):
     return rho, acc, de
 
 
-# each boundary and term set compiles the engine anew (15 to 40 s on the CI machine):
-# conductivity runs in CI with the periodic boundary, with the others under --runslow
+# each boundary and term set compiles the engine anew (15 to 60 s on the CI machine):
+# conductivity runs in CI with free ends (the seed's conductivity test compiles the same
+# loops), with the others under --runslow
 @pytest.mark.parametrize("boundary,conductivity", [("free", False), ("periodic", False), ("walls", False),
-                                                   ("periodic", True),
-                                                   pytest.param("free", True, marks=pytest.mark.slow),
+                                                   ("free", True),
+                                                   pytest.param("periodic", True, marks=pytest.mark.slow),
                                                    pytest.param("walls", True, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_cell_lists_match_all_pairs(boundary, seed, conductivity):

@@ -11,6 +11,10 @@ from sph.state import FROZEN
 
 DW = {0.5: -0.625, 1.0: -0.5}  # dW/dr for the cubic spline in 1D, h = 1
 BASE = ("momentum", "energy", "monaghan-viscosity")
+# adaptive h with sod-adaptive-switch's terms: one compile serves the adaptive-h tests at
+# rest and that scene's verification (tests/verification/test_sod_adaptive_switch.py);
+# between particles at rest the viscosity, whatever its switch, adds exactly 0
+ADAPTIVE_AT_REST = ("summation-density", "momentum", "energy", "monaghan-viscosity", "adaptive-h", "viscosity-switch")
 
 
 def _scene(terms, v=(0.0, 0.0, 0.0), rho=(1.0, 1.0, 1.0), e=(1.0, 1.0, 1.0), **kw):
@@ -117,7 +121,7 @@ def _dcubic(q):
 def test_adaptive_h_solves_density_and_grad_h_forces():
     """40 particles on a jittered lattice with free ends: the engine's h_i, rho_i and
     omega_i against the defining equations evaluated over all pairs, and the grad-h
-    accelerations and energy rates (no viscosity: particles at rest) likewise."""
+    accelerations and energy rates (at rest: no viscous force) likewise."""
     rng = np.random.default_rng(7)
     n, dx, eta = 40, 0.025, 1.2
     x = np.arange(n) * dx + rng.uniform(-0.2, 0.2, n) * dx
@@ -125,7 +129,7 @@ def test_adaptive_h_solves_density_and_grad_h_forces():
     e = rng.uniform(1.0, 2.0, n)
     scene = engine.Scene(pos=x[None, :], vel=np.zeros((1, n)), rho=np.ones(n), e=e, m=m,
                          h=np.full(n, eta * dx), gamma=1.4, t_end=1.0, domain=(-0.1, 1.1), eta=eta,
-                         terms=("summation-density", "momentum", "energy", "adaptive-h"))
+                         terms=ADAPTIVE_AT_REST)
     scene.validate()
     be = CpuBackend(engine.compiled_bodies(scene), n)
     be.load(engine.initial_state(scene))
