@@ -438,8 +438,8 @@ def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive", 
     clipped to land on each), or none where `on_frame(state)` takes each as it comes (a
     long series need not be held; wall_s then includes its time). `threads`: the CPU
     backend's thread policy (sph.threads); the result's `thread_steps` says how many steps
-    ran on how many threads. `on_pace(t, steps)` hears where the run is at every check
-    (a long run's progress line)."""
+    ran on how many threads. `on_pace(t, t_end, steps)` hears where the run is at every
+    check (a long run's progress line)."""
     scene.validate()
     if isinstance(snapshots, bool) or not isinstance(snapshots, int) or snapshots < 0:
         raise SceneError(f"snapshots = {snapshots!r}: must be an integer >= 0")
@@ -472,7 +472,7 @@ def run(scene, backend="auto", check_every=64, snapshots=0, threads="adaptive", 
             if fail[0] != S.NO_FAIL:
                 raise _failure(fail, ctl, be.fetch(SAVED, good))
             if on_pace is not None:
-                on_pace(float(ctl[S.T]), int(ctl[S.STEPS]))
+                on_pace(float(ctl[S.T]), scene.t_end, int(ctl[S.STEPS]))
             if ctl[S.DONE] != 0.0:
                 break
             good = be.checkpoint(SAVED)

@@ -1,9 +1,11 @@
 """`sph-verify run SCENE`: one SPH run, its Solution, L1 errors, plot and snapshots."""
+import sys
 from pathlib import Path
 
 from studies.run import particles
 from studies import scenes
 from studies.io.errors import InputError
+from studies.run.resume import Pace
 
 
 def add_parser(sub, output_args, report):
@@ -54,7 +56,7 @@ def _run(args, report):
     from sph.engine import SimulationError
     try:
         sol, result = particles.run_sph(problem, method, backend=args.backend,
-                                        snapshots=args.snapshots)
+                                        snapshots=args.snapshots, on_pace=_pace(problem))
     except SimulationError as err:
         if args.out:
             from studies.io.solution import write_netcdf
@@ -75,6 +77,11 @@ def _run(args, report):
         path = write(result["frames"] + [dict(result["state"], t=result["t"])], problem, method["terms"], args.out)
         print(f"wrote {path}")
     return code
+
+
+def _pace(problem):
+    """A long run's progress lines, on stderr."""
+    return Pace(problem.name, lambda line: print(line, file=sys.stderr, flush=True))
 
 
 # a liquid run's animation: every 8th of its probe samples (studies.run.liquid.FRAMES), 50
@@ -99,7 +106,8 @@ def _run_liquid(problem, method, args):
         from studies.report.animate import LiquidFilm
         film = LiquidFilm(problem, every=ANIMATION_EVERY)
     try:
-        sol, result = run_liquid(problem, method, backend=args.backend, on_frame=film and film.take)
+        sol, result = run_liquid(problem, method, backend=args.backend, on_frame=film and film.take,
+                                 pace=_pace(problem))
     except SimulationError as err:
         raise FloatingPointError(str(err)) from None
     if film:
@@ -133,7 +141,7 @@ def _run_solid(problem, method, args):
     from studies.run.solid import run_piston, run_plate, run_rings, run_taylor
     runner = {"plate": run_plate, "rings": run_rings, "piston": run_piston, "taylor": run_taylor}[problem.kind]
     try:
-        sol, result = runner(problem, method, backend=args.backend)
+        sol, result = runner(problem, method, backend=args.backend, pace=_pace(problem))
     except SimulationError as err:
         raise FloatingPointError(str(err)) from None
     print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")

@@ -14,5 +14,6 @@ def add_parser(sub):
 
 
 def _run(args):
-    table = solid_study.run(args.out, plan_for(args.n, solid_study.PLAN), args.backend)
+    table = solid_study.run(args.out, plan_for(args.n, solid_study.PLAN), args.backend,
+                            stream=lambda line: print(line, flush=True))
     print(solid_study.markdown(table), end="")

@@ -16,7 +16,8 @@ FRAMES = 400
 
 def run_liquid(problem, method, backend="auto", frames=FRAMES, on_frame=None, pace=None):
     """(Solution, engine result) of a liquid problem run with a method; `on_frame(state)`
-    sees each sampled state too (an animation), `pace(t, t_end, steps)` the run's progress."""
+    sees each sampled state too (an animation), `pace(t, t_end, steps)` the run's progress
+    (engine.run's on_pace)."""
     scene = scenes.build(problem, method)
     recorder = Recorder(problem, scene, problem.spacing(method["n"]))
     kind = np.zeros(scene.n, np.int32) if scene.held is None else np.where(scene.held, HELD, 0).astype(np.int32)
@@ -29,8 +30,7 @@ def run_liquid(problem, method, backend="auto", frames=FRAMES, on_frame=None, pa
         if on_frame is not None:
             on_frame(frame)
 
-    on_pace = None if pace is None else (lambda t, steps: pace(t, scene.t_end, steps))
-    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take, on_pace=on_pace)
+    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take, on_pace=pace)
     recorder(dict(result["state"], t=result["t"]))
     sol = particles.to_solution(result, problem, method, scene)
     variables, coords = recorder.series()

@@ -10,11 +10,11 @@ from studies.report.solid import wave_positions
 from studies.run import particles
 
 
-def run_piston(problem, method, backend="auto"):
+def run_piston(problem, method, backend="auto", pace=None):
     """(Solution, engine result) of the piston, with attrs dx, t_mid and the waves'
     positions then (x_precursor_mid, x_plastic_mid)."""
     scene = scenes.build(problem, method)
-    result = engine.run(scene, backend=backend, snapshots=1)
+    result = engine.run(scene, backend=backend, snapshots=1, on_pace=pace)
     sol = particles.to_solution(result, problem, method, scene)
     dx = problem.spacing(method["n"])
     mid = result["frames"][0]
@@ -29,7 +29,7 @@ def run_piston(problem, method, backend="auto"):
 FRAMES = 400
 
 
-def run_plate(problem, method, backend="auto", frames=FRAMES):
+def run_plate(problem, method, backend="auto", frames=FRAMES, pace=None):
     """(Solution, engine result) of the plate, with its tip's deflection along `time`:
     tip_y, the mean height of the free end's column of particles."""
     scene = scenes.build(problem, method)
@@ -41,7 +41,7 @@ def run_plate(problem, method, backend="auto", frames=FRAMES):
         times.append(frame["t"])
         heights.append(float(np.mean(frame["pos"][1][tip])))
 
-    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take)
+    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take, on_pace=pace)
     take(dict(result["state"], t=result["t"]))
     sol = particles.to_solution(result, problem, method, scene)
     tip_y = xr.DataArray(np.array(heights) - heights[0], dims="time", coords={"time": np.array(times)},
@@ -54,7 +54,7 @@ def run_plate(problem, method, backend="auto", frames=FRAMES):
 BAR_FRAMES = 81
 
 
-def run_taylor(problem, method, backend="auto", frames=BAR_FRAMES):
+def run_taylor(problem, method, backend="auto", frames=BAR_FRAMES, pace=None):
     """(Solution, engine result) of the Taylor bar, with its length and foot radius along
     `time` (studies.problems.taylor.shape) and attrs length_ratio and foot_ratio, each
     measure's last value over its first (the same measure of the lattice at rest, whose
@@ -72,7 +72,7 @@ def run_taylor(problem, method, backend="auto", frames=BAR_FRAMES):
             series[key].append(value)
 
     take({"pos": scene.pos, "t": 0.0})
-    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take)
+    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take, on_pace=pace)
     take(dict(result["state"], t=result["t"]))
     sol = particles.to_solution(result, problem, method, scene)
     time = np.array(series.pop("time"))
@@ -116,7 +116,7 @@ def pieces(pos, link):
     return np.sort(np.bincount(connected_components(graph, directed=False)[1]))[::-1]
 
 
-def run_rings(problem, method, backend="auto", frames=RING_FRAMES):
+def run_rings(problem, method, backend="auto", frames=RING_FRAMES, pace=None):
     """(Solution, engine result) of the rings, with series along `time` (the left ring's
     mean x velocity, kinetic and elastic energy) and RING_VIEWS states along `view`
     (positions and von Mises stress, for the figure); attrs: the pieces at the end
@@ -144,7 +144,7 @@ def run_rings(problem, method, backend="auto", frames=RING_FRAMES):
             views.append((frame["t"], frame["pos"][0].copy(), frame["pos"][1].copy(), q))
 
     take(start)
-    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take)
+    result = engine.run(scene, backend=backend, snapshots=frames - 2, on_frame=take, on_pace=pace)
     take(dict(result["state"], t=result["t"]))
     sol = particles.to_solution(result, problem, method, scene)
     time = np.array(series.pop("time"))

@@ -45,10 +45,10 @@ def run(out, plan=PLAN, backend="auto", stream=print):
     todo += [((name, SPEED_N, v), runs / f"{name}-n{SPEED_N}-v{v:g}.nc", f"{name} n = {SPEED_N} at {v:g} m/s")
              for name, speeds in SPEEDS.items() if name in plan for v in speeds]
 
-    def run_one(key, pace):  # minutes on a CPU at most: no progress lines
+    def run_one(key, pace):
         name, n, v = key
         problem, method = scenes.method_for(name, {"n": n} if v is None else {"n": n, "v": v})
-        return RUNNERS[problem.kind](problem, method, backend=backend)[0]
+        return RUNNERS[problem.kind](problem, method, backend=backend, pace=pace)[0]
 
     solutions = run_cases(todo, stream, run_one)
     table = summarize(solutions)
