@@ -2,10 +2,12 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 21 (the rest of it: 64 and 16 cases, the 1D sweep; its first steps ran as
-# probes/batch_speed.py on an H200, 2026-12-23, docs/performance.md; ~600 s;
-# probes/batch_speed.py is its first step alone, for a short call); part 22 (SPHERIC test
-# 2 at up to 1.1 million particles, issue 36, ~500 s; n = 58 ran on an H200 on 2026-12-23).
+# Waiting for a card, most wanted first: part 22 with LIMIT22=540 (SPHERIC test 2 at 1.1
+# million particles, issue 36: n = 145 alone for the whole call, its pace lines saying how
+# long the run needs; on 2026-12-24 it did not finish in 330 s on an H200); part 21 (the
+# rest of it: 64 and 16 cases, the 1D sweep; its first steps ran as probes/batch_speed.py
+# on an H200, 2026-12-23, docs/performance.md; ~600 s; probes/batch_speed.py is its first
+# step alone, for a short call).
 # Part 20 (the Taylor bar with johnson-cook, ~200 s)
 # and parts 18 and 19 (the pair list against .base = 74bfa73) ran on 2026-12-22; part 17
 # (sod-seed's host share, the 2D batch sweep) ran on 2026-12-22; part 16 (the Taylor bar) ran on 2026-12-22; parts 13-15 (the 2D/3D step, sod-seed's host share, Noh 3D at 160^3) ran on 2026-12-22;
