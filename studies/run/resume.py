@@ -35,10 +35,10 @@ class Pace:
         if self.first is None:
             self.first = (t, now)
             return
-        if now - self.last < self.every or t >= t_end:
+        t0, wall0 = self.first
+        if now - self.last < self.every or t >= t_end or t <= t0:  # the end, or no progress since the first report
             return
         self.last = now
-        t0, wall0 = self.first
         left = (now - wall0) * (t_end - t) / (t - t0)
         self.stream(f"{self.label}: t = {t:.4g} of {t_end:g} ({100 * t / t_end:.0f}%), {steps} steps, "
                     f"{now - self.start:.0f} s, about {left:.0f} s left")

@@ -13,11 +13,12 @@ from sph.cpu import CpuBackend, _sort_by_keys
 from sph.kernels import SUPPORT
 from sph.neighbours import make_search
 from sph.state import PERMUTED, record
+from studies import scenes
 
 ADAPTIVE = ("summation-density", "momentum", "energy", "monaghan-viscosity", "adaptive-h")
-# sod-adaptive-switch's terms: its verification and the adaptive-h unit tests compile the
-# same loops; between particles at rest the viscosity adds exactly 0
-ADAPTIVE_AT_REST = ADAPTIVE + ("viscosity-switch",)
+# sod-adaptive-switch's terms, read from the scene: its verification and the adaptive-h
+# tests at rest share one compile; between particles at rest the viscosity adds exactly 0
+ADAPTIVE_AT_REST = tuple(scenes.method_for("sod-adaptive-switch")[1]["terms"])
 
 
 def _scene(pos, h, modes):

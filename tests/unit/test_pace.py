@@ -19,6 +19,8 @@ def test_lines_come_at_most_once_a_period_and_not_at_the_end():
     pace.last -= 3600.0
     pace(1.0, 1.0, 10)  # the end: the study's own line follows
     assert lines == []
+    pace(0.1, 1.0, 1)  # no progress since the first report: no pace to give
+    assert lines == []
     pace(0.5, 1.0, 5)
     pace(0.6, 1.0, 6)  # within the hour of the last line
     assert len(lines) == 1

@@ -8,13 +8,14 @@ import pytest
 from sph import engine
 from sph.cpu import CpuBackend
 from sph.state import FROZEN
+from studies import scenes
 
 DW = {0.5: -0.625, 1.0: -0.5}  # dW/dr for the cubic spline in 1D, h = 1
 BASE = ("momentum", "energy", "monaghan-viscosity")
-# adaptive h with sod-adaptive-switch's terms: one compile serves the adaptive-h tests at
-# rest and that scene's verification (tests/verification/test_sod_adaptive_switch.py);
+# adaptive h with sod-adaptive-switch's terms, read from the scene: one compile serves the
+# adaptive-h tests at rest and that scene's verification (test_sod_adaptive_switch.py);
 # between particles at rest the viscosity, whatever its switch, adds exactly 0
-ADAPTIVE_AT_REST = ("summation-density", "momentum", "energy", "monaghan-viscosity", "adaptive-h", "viscosity-switch")
+ADAPTIVE_AT_REST = tuple(scenes.method_for("sod-adaptive-switch")[1]["terms"])
 
 
 def _scene(terms, v=(0.0, 0.0, 0.0), rho=(1.0, 1.0, 1.0), e=(1.0, 1.0, 1.0), **kw):
