@@ -2,7 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card, most wanted first: part 23 (~550 s, carry .whl and .prev: the grid
+# Waiting for a card, most wanted first: part 25 (the Taylor bar at 48 across, the other four
+# speeds and 146 m/s, ~300 s); part 23 (~550 s, carry .whl and .prev: the grid
 # loop's sort over every block against the CPU twin on 2D scenes, then against .prev =
 # 073f111 with probes/: rm -rf .prev && mkdir .prev && git archive 073f111 sph studies
 # reference probes | tar -x -C .prev); part 24 (~450 s: the Taylor bar with
@@ -40,8 +41,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|1[0-9]|2[0-4]) ;;
-  *) echo "card_batch.sh: part must be 0 to 24, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|1[0-9]|2[0-5]) ;;
+  *) echo "card_batch.sh: part must be 0 to 25, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -340,5 +341,14 @@ done
 for v in 210 204; do
   (time timeout 280 python3 -m studies.cli run taylor-bar-3d-jc --n 48 --set v=$v --backend cuda --out /tmp/taylor_jc_48_$v.nc) > $OUT/taylor_jc_48_$v.log 2>&1; snap
 done
+;;
+25)
+# the rest of the six speeds and Johnson & Cook's 146 m/s at 48 across, five runs at once on
+# the one card (each run's time loop shares the card, so its wall time is not the card's for
+# one run: part 24 timed 210 and 204 m/s alone)
+for v in 89 123 153 183 146; do
+  (time timeout 330 python3 -m studies.cli run taylor-bar-3d-jc --n 48 --set v=$v --backend cuda --out /tmp/taylor_jc_48_$v.nc) > $OUT/taylor_jc_48_$v.log 2>&1 &
+done
+for v in 89 123 153 183 146; do wait -n; snap; done
 ;;
 esac
