@@ -2,15 +2,11 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card, most wanted first: part 25 (the Taylor bar at 48 across, the other four
-# speeds and 146 m/s, ~300 s); part 23 (~550 s, carry .whl and .prev: the grid
-# loop's sort over every block against the CPU twin on 2D scenes, then against .prev =
-# 073f111 with probes/: rm -rf .prev && mkdir .prev && git archive 073f111 sph studies
-# reference probes | tar -x -C .prev); part 24 (~450 s: the Taylor bar with
-# johnson-cook at 48 across at 210 and 204 m/s); part 21 (the
-# rest of it: 64 and 16 cases, the 1D sweep; its first steps ran as probes/batch_speed.py
-# on an H200, 2026-12-23, docs/performance.md; ~600 s; probes/batch_speed.py is its first
-# step alone, for a short call).
+# Waiting for a card, most wanted first: part 26 (~570 s, carry .whl and .prev: the
+# permutation's straight-line stages against .prev, the grid loop and the batch; CUDA
+# against the CPU twin on sedov-2d and the plate). .prev is 073f111 with probes/:
+# rm -rf .prev && mkdir .prev && git archive 073f111 sph studies reference probes | tar -x -C .prev
+# Parts 23, 24, 21 and 25 ran on 2026-12-24 on an H200 (docs/performance.md).
 # Part 22 with LIMIT22=540 (SPHERIC test 2 at 1.1 million particles, issue 36, n = 145
 # alone) ran on 2026-12-24 as three calls to a warm H200 (540, 540 and 405 s: each call's
 # time limit writes the run's checkpoint, and the same call again goes on from
@@ -41,8 +37,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|1[0-9]|2[0-5]) ;;
-  *) echo "card_batch.sh: part must be 0 to 25, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|1[0-9]|2[0-6]) ;;
+  *) echo "card_batch.sh: part must be 0 to 26, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -350,5 +346,19 @@ for v in 89 123 153 183 146; do
   (time timeout 330 python3 -m studies.cli run taylor-bar-3d-jc --n 48 --set v=$v --backend cuda --out /tmp/taylor_jc_48_$v.nc) > $OUT/taylor_jc_48_$v.log 2>&1 &
 done
 for v in 89 123 153 183 146; do wait -n; snap; done
+;;
+26)
+# the permutation's stages as four straight-line functions (ptxas: the loops' stack frames
+# back to .prev's, 200/288/1728 bytes for the block, grid and batch loops on sedov-2d,
+# where one function branching on the stage took 728/880/2392), against .prev (073f111,
+# carry .prev): the grid loop's split, then the batch sweep alone and batched, then CUDA
+# against the CPU twin on the two 2D scenes part 23 left unchecked
+for tree in head:. prev:.prev; do
+  (cd ${tree#*:} && PYTHONPATH=/tmp/site:. timeout 150 python3 -m probes.bench_grid --n --scene sedov-2d:64 dam-break-2d:40 --steps 200 --out $OUT/grid_sort_${tree%%:*}.nc) > $OUT/grid_sort_${tree%%:*}.log 2>&1; snap
+done
+for tree in head:. prev:.prev; do
+  (cd ${tree#*:} && PYTHONPATH=/tmp/site:. timeout 100 python3 probes/batch_speed.py 32) > $OUT/batch_speed_${tree%%:*}.log 2>&1; snap
+done
+(time timeout 150 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=sedov-2d --scene=plate-2d) > $OUT/twin.log 2>&1; snap
 ;;
 esac

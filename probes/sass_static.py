@@ -17,7 +17,7 @@ import tempfile
 
 from studies.io.errors import InputError
 
-KERNELS = ("k_density", "k_forces", "k_block_loop", "k_grid_loop")
+KERNELS = ("k_density", "k_forces", "k_block_loop", "k_grid_loop", "k_batch_loop")
 SASS_BYTES = 16  # one sm_90 instruction
 
 

@@ -16,7 +16,7 @@ import numpy as np
 from numba import config, cuda
 
 from sph.cuda_reduce import TEAM, _block_min, _team_combine
-from sph.cuda_sort import PERMUTE_STAGES, SCAN_THREADS, make_block_sort
+from sph.cuda_sort import SCAN_THREADS, make_block_sort
 from sph.state import DONE, DT_MIN, FROZEN, make_case_view
 from sph.step import ended, make_step_plan
 
@@ -76,7 +76,7 @@ def build(bodies, stamped=False):
         bodies[k] for k in ("cell_of", "density", "forces", "advance", "correct", "finish"))
     density_sums, force_sums, force_store = (bodies[k] for k in ("density_sums", "force_sums", "force_store"))
     continuity = bodies["continuity"]
-    block_sort, block_count, permute = make_block_sort(cell_of)
+    block_sort, block_count, (scatter, order_cells, carry_out, carry_back) = make_block_sort(cell_of)
     done = device(ended)
 
     # the step launched per phase: one thread a particle
@@ -364,9 +364,15 @@ def build(bodies, stamped=False):
         grid.sync()
         mark(w.stamps, step, 2)
         if s.ctl[DONE] == 0.0 and w.bar[0, 0] == 0:
-            for k in range(PERMUTE_STAGES):
-                permute(k, cuda.grid(1), cuda.gridsize(1), s, w)
-                grid.sync()
+            t, nt = cuda.grid(1), cuda.gridsize(1)
+            scatter(t, nt, s, w)
+            grid.sync()
+            order_cells(t, nt, s, w)
+            grid.sync()
+            carry_out(t, nt, s, w)
+            grid.sync()
+            carry_back(t, nt, s, w)
+            grid.sync()
         mark(w.stamps, step, 3)
 
     @device

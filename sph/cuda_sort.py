@@ -21,8 +21,6 @@ TILED_SCAN_MIN = 1 << 16
 SCAN_TILE = 8 if config.ENABLE_CUDASIM else THREADS
 
 move = make_move(cuda.jit(device=True))
-# the permutation's stages, each waiting for all of the one before (make_block_sort)
-PERMUTE_STAGES = 4
 
 
 @cuda.jit
@@ -158,15 +156,16 @@ def _gather(order, ctl, s, spare):
 
 
 def make_block_sort(cell_of):
-    """(block_sort, block_count, permute): the sort of one step.
+    """(block_sort, block_count, stages): the sort of one step.
 
     block_count(t, nt, s, w), by one block of nt threads (t: this thread), takes the
     keys, the counts and their scan, and returns whether the keys came out in order (in
     1D nearly every step: the stable sort is then the identity, skipped bit for bit the
-    same). permute(k, t, nt, s, w) is stage k of the permutation (PERMUTE_STAGES of them:
-    the scatter, each cell's slots put back in order, the carried fields into the spare
-    record and back), thread t of nt, every thread having finished stage k - 1: one block
-    with block barriers between the stages, or a whole grid with grid barriers.
+    same). stages are the permutation's four steps, each stage(t, nt, s, w) by thread t
+    of nt and each needing all of the one before: the scatter, each cell's slots put back
+    in order, the carried fields into the spare record and back; one block runs them
+    with block barriers between, or a whole grid with grid barriers (four functions,
+    not one branching on a stage number, so that each compiles straight-line).
     block_sort(t, nt, s, w) is all of it by one block. w holds the order, the cursor and
     the spare record."""
     @cuda.jit(device=True)
@@ -189,28 +188,36 @@ def make_block_sort(cell_of):
         return in_order
 
     @cuda.jit(device=True)
-    def permute(k, t, nt, s, w):
-        keys, cell_start, cell_count, order = s.keys, s.cell_start, s.cell_count, w.order
-        n, ncell = keys.size, cell_count.size
-        if k == 0:
-            for i in range(t, n, nt):
-                order[cuda.atomic.add(w.cursor, keys[i], 1)] = i
-        elif k == 1:
-            for cell in range(t, ncell, nt):
-                _order_cell(order, cell_start, cell_count, cell)
-        elif k == 2:
-            for i in range(t, n, nt):
-                move(i, order[i], s, w.spare)
-        else:
-            for i in range(t, n, nt):
-                move(i, i, w.spare, s)
+    def scatter(t, nt, s, w):
+        for i in range(t, s.keys.size, nt):
+            w.order[cuda.atomic.add(w.cursor, s.keys[i], 1)] = i
+
+    @cuda.jit(device=True)
+    def order_cells(t, nt, s, w):
+        for cell in range(t, s.cell_count.size, nt):
+            _order_cell(w.order, s.cell_start, s.cell_count, cell)
+
+    @cuda.jit(device=True)
+    def carry_out(t, nt, s, w):
+        for i in range(t, s.keys.size, nt):
+            move(i, w.order[i], s, w.spare)
+
+    @cuda.jit(device=True)
+    def carry_back(t, nt, s, w):
+        for i in range(t, s.keys.size, nt):
+            move(i, i, w.spare, s)
 
     @cuda.jit(device=True)
     def block_sort(t, nt, s, w):
         if block_count(t, nt, s, w):
             return
-        for k in range(PERMUTE_STAGES):
-            permute(k, t, nt, s, w)
-            cuda.syncthreads()
+        scatter(t, nt, s, w)
+        cuda.syncthreads()
+        order_cells(t, nt, s, w)
+        cuda.syncthreads()
+        carry_out(t, nt, s, w)
+        cuda.syncthreads()
+        carry_back(t, nt, s, w)
+        cuda.syncthreads()
 
-    return block_sort, block_count, permute
+    return block_sort, block_count, (scatter, order_cells, carry_out, carry_back)
