@@ -30,6 +30,12 @@ ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS
 device = cuda.jit(device=True)
 case_view = make_case_view(device)
 
+
+@device
+def _grid_barrier():
+    cuda.cg.this_grid().sync()
+
+
 # marks a grid-loop step can stamp per block (`k_grid_loop`'s stamps): its start, block 0's
 # count done, after its barrier, the permutation done (at once where the keys came out in
 # order), then before and after each grid barrier
@@ -76,7 +82,8 @@ def build(bodies, stamped=False):
         bodies[k] for k in ("cell_of", "density", "forces", "advance", "correct", "finish"))
     density_sums, force_sums, force_store = (bodies[k] for k in ("density_sums", "force_sums", "force_store"))
     continuity = bodies["continuity"]
-    block_sort, block_count, (scatter, order_cells, carry_out, carry_back) = make_block_sort(cell_of)
+    block_sort, block_count, make_permute = make_block_sort(cell_of)
+    grid_permute = make_permute(_grid_barrier)
     done = device(ended)
 
     # the step launched per phase: one thread a particle
@@ -364,15 +371,7 @@ def build(bodies, stamped=False):
         grid.sync()
         mark(w.stamps, step, 2)
         if s.ctl[DONE] == 0.0 and w.bar[0, 0] == 0:
-            t, nt = cuda.grid(1), cuda.gridsize(1)
-            scatter(t, nt, s, w)
-            grid.sync()
-            order_cells(t, nt, s, w)
-            grid.sync()
-            carry_out(t, nt, s, w)
-            grid.sync()
-            carry_back(t, nt, s, w)
-            grid.sync()
+            grid_permute(cuda.grid(1), cuda.gridsize(1), s, w)
         mark(w.stamps, step, 3)
 
     @device

@@ -155,17 +155,22 @@ def _gather(order, ctl, s, spare):
         move(k, order[k], s, spare)
 
 
+@cuda.jit(device=True)
+def _block_barrier():
+    cuda.syncthreads()
+
+
 def make_block_sort(cell_of):
-    """(block_sort, block_count, stages): the sort of one step.
+    """(block_sort, block_count, make_permute): the sort of one step.
 
     block_count(t, nt, s, w), by one block of nt threads (t: this thread), takes the
     keys, the counts and their scan, and returns whether the keys came out in order (in
     1D nearly every step: the stable sort is then the identity, skipped bit for bit the
-    same). stages are the permutation's four steps, each stage(t, nt, s, w) by thread t
-    of nt and each needing all of the one before: the scatter, each cell's slots put back
-    in order, the carried fields into the spare record and back; one block runs them
-    with block barriers between, or a whole grid with grid barriers (four functions,
-    not one branching on a stage number, so that each compiles straight-line).
+    same). make_permute(barrier) makes the permutation, by thread t of nt: four stages,
+    each needing all of the one before (the scatter, each cell's slots put back in order,
+    the carried fields into the spare record and back), run by one block with block
+    barriers between or by a whole grid with grid barriers; four functions, not one
+    branching on a stage number, so that each compiles straight-line.
     block_sort(t, nt, s, w) is all of it by one block. w holds the order, the cursor and
     the spare record."""
     @cuda.jit(device=True)
@@ -207,17 +212,26 @@ def make_block_sort(cell_of):
         for i in range(t, s.keys.size, nt):
             move(i, i, w.spare, s)
 
+    def make_permute(barrier):
+        """permute(t, nt, s, w): the four stages, barrier() after each (a block's or the
+        grid's)."""
+        @cuda.jit(device=True)
+        def permute(t, nt, s, w):
+            scatter(t, nt, s, w)
+            barrier()
+            order_cells(t, nt, s, w)
+            barrier()
+            carry_out(t, nt, s, w)
+            barrier()
+            carry_back(t, nt, s, w)
+            barrier()
+        return permute
+
+    block_permute = make_permute(_block_barrier)
+
     @cuda.jit(device=True)
     def block_sort(t, nt, s, w):
-        if block_count(t, nt, s, w):
-            return
-        scatter(t, nt, s, w)
-        cuda.syncthreads()
-        order_cells(t, nt, s, w)
-        cuda.syncthreads()
-        carry_out(t, nt, s, w)
-        cuda.syncthreads()
-        carry_back(t, nt, s, w)
-        cuda.syncthreads()
+        if not block_count(t, nt, s, w):
+            block_permute(t, nt, s, w)
 
-    return block_sort, block_count, (scatter, order_cells, carry_out, carry_back)
+    return block_sort, block_count, make_permute
