@@ -36,7 +36,8 @@ from studies.report.solid import period_limit, timoshenko, zero_crossings
 
 SIGMA_2D = 7.0 / (4.0 * math.pi)  # Wendland C2's normalisation in 2D, support 2h
 # h / dx by order: PySPH's 1.3 for this plate; the quadratic fit's 5 unknowns want more
-# neighbours at a corner than 1.3 gives (8 within 2.6 dx of a corner particle)
+# neighbours at a corner than 1.3 gives (a corner particle has 7 within 2 h = 2.6 dx, 8
+# with a nonzero weight within 3 dx)
 ETA = {1: 1.3, 2: 1.5}
 
 
@@ -48,16 +49,13 @@ def kernel_gradient(dx_vec, r, h):
 
 
 def setup(plate, n, eta, order):
-    """The lattice X (clamp included), dx, a particle's volume, the directed pairs (i, j)
+    """The lattice X (clamp included), the clamp's particles, dx, a particle's volume, the directed pairs (i, j)
     within the support in X, and the gradient weights G_ij with F_i = sum_j V (x_j - x_i)
     (x) G_ij: order 1, the kernel gradient corrected to be exact for linear fields; order
     2, the linear part of a least-squares fit of x_j - x_i on X_j - X_i and its quadratic
     monomials, kernel-weighted (exact for quadratic fields, a bending's among them)."""
-    dx = plate.plate["thickness"] / n
-    length, clamp = plate.plate["length"], plate.plate["clamp"]
-    x = (np.arange(-round(clamp / dx), round(length / dx)) + 0.5) * dx
-    y = (np.arange(n) + 0.5) * dx - 0.5 * plate.plate["thickness"]
-    X = np.array([g.ravel() for g in np.meshgrid(x, y, indexing="ij")])
+    lattice = plate.lattice({"n": n, "domain": None})
+    X, dx = np.vstack([lattice.x, lattice.transverse]), plate.spacing(n)
     h, vol = eta * dx, dx * dx
     pairs = cKDTree(X.T).query_pairs(2.0 * h, output_type="ndarray")
     i = np.concatenate([pairs[:, 0], pairs[:, 1]])
@@ -81,16 +79,15 @@ def setup(plate, n, eta, order):
         np.add.at(M, i, vol * w[:, None, None] * np.einsum("ap,bp->pab", basis, basis))
         coef = np.einsum("pab,bp->ap", np.linalg.inv(M)[i], basis) * w  # M_i^-1 p_ij w_ij
         G = coef[:2] / h
-    return X, dx, vol, i, j, G, G[:, reverse]
+    return X, lattice.frozen, dx, vol, i, j, G, G[:, reverse]
 
 
 def run(plate, n, eta, order, t_end, cfl=0.3):
     young, nu = plate.young_poisson
     rho0 = plate.material["rho0"]
     lam, mu = young * nu / ((1 + nu) * (1 - 2 * nu)), young / (2 * (1 + nu))
-    X, dx, vol, i, j, G, G_back = setup(plate, n, eta, order)
+    X, held, dx, vol, i, j, G, G_back = setup(plate, n, eta, order)
     count = X.shape[1]
-    held = X[0] < 0.0
     x = X.copy()
     v = np.vstack([np.zeros(count), plate.tip_speed * plate.mode(X[0])])
     v[:, held] = 0.0
@@ -99,41 +96,47 @@ def run(plate, n, eta, order, t_end, cfl=0.3):
     dt = cfl * dx / math.sqrt((lam + 2 * mu) / rho0)
     eye = np.eye(2)
 
-    def forces(x):
-        rel = x[:, j] - x[:, i]
+    def strain(x):
+        """F, Green-Lagrange's E and its trace at each particle."""
         F = np.zeros((count, 2, 2))
-        np.add.at(F, i, vol * np.einsum("ap,bp->pab", rel, G))
+        np.add.at(F, i, vol * np.einsum("ap,bp->pab", x[:, j] - x[:, i], G))
         E = 0.5 * (np.einsum("pca,pcb->pab", F, F) - eye)
-        tr = E[:, 0, 0] + E[:, 1, 1]
-        S = lam * tr[:, None, None] * eye + 2 * mu * E
-        P = np.einsum("pac,pcb->pab", F, S)
-        energy = vol * float(np.sum(0.5 * lam * tr**2 + mu * np.einsum("pab,pab->p", E, E)))
+        return F, E, E[:, 0, 0] + E[:, 1, 1]
+
+    def forces(x):
+        F, E, tr = strain(x)
+        P = np.einsum("pac,pcb->pab", F, lam * tr[:, None, None] * eye + 2 * mu * E)
         pair = vol * vol * (np.einsum("pab,bp->ap", P[i], G) - np.einsum("pab,bp->ap", P[j], G_back))
         f = np.zeros((2, count))
         np.add.at(f.T, i, pair.T)
-        return f, energy
+        return f
+
+    def energy(x, v):
+        _, E, tr = strain(x)
+        return 0.5 * mass * float(np.sum(v * v)) + vol * float(
+            np.sum(0.5 * lam * tr**2 + mu * np.einsum("pab,pab->p", E, E)))
 
     times, heights = [0.0], [float(np.mean(x[1, tip]))]
-    f, strain = forces(x)
-    start_energy = 0.5 * mass * float(np.sum(v * v)) + strain
+    f = forces(x)
+    start_energy = energy(x, v)
     steps = int(math.ceil(t_end / dt))
     wall = time.perf_counter()
     for step in range(1, steps + 1):
         v[:, ~held] += 0.5 * dt * f[:, ~held] / mass
         x[:, ~held] += dt * v[:, ~held]
-        f, strain = forces(x)
+        f = forces(x)
         v[:, ~held] += 0.5 * dt * f[:, ~held] / mass
         if step % 20 == 0 or step == steps:
             times.append(step * dt)
             heights.append(float(np.mean(x[1, tip])))
-    energy = 0.5 * mass * float(np.sum(v * v)) + strain
+    end_energy = energy(x, v)
     t, y = np.array(times), np.array(heights) - heights[0]
     zeros = zero_crossings(t, y)
     period = 2.0 * float(np.mean(np.diff(zeros))) if zeros.size >= 3 else math.nan
     first = zeros[1] if zeros.size >= 2 else t[-1]
     return {"n": n, "particles": count, "steps": steps, "wall_s": time.perf_counter() - wall, "period": period,
             "half_periods": zeros.size - 1, "peak": float(np.max(np.abs(y[t <= first]))),
-            "energy_drift": (energy - start_energy) / start_energy}
+            "energy_drift": (end_energy - start_energy) / start_energy}
 
 
 def figure(rows, plate, timo, path):
@@ -190,12 +193,11 @@ def main(argv):
         check_writable(Path(args.out) / "plate-tlsph.json", "--out")
     plate = problems.load("plate-2d")
     if args.length is not None:
-        for n in args.n:
-            cells = args.length * n / plate.plate["thickness"]
-            if args.length <= 0 or abs(cells - round(cells)) > 1e-9 * cells:
-                raise InputError(f"--length {args.length}: must be a positive whole number of spacings "
-                                 f"thickness / n, {plate.plate['thickness'] / n:g} m at n = {n}")
+        if args.length <= 0:
+            raise InputError(f"--length {args.length}: must be positive")
         plate = dataclasses.replace(plate, plate={**plate.plate, "length": args.length})
+    for n in args.n:  # the lattice's own checks, before the first run
+        plate.lattice({"n": n, "domain": None})
     t_end = args.t_end if args.t_end is not None else 1.2 * plate.period
     if t_end <= 0:
         raise InputError(f"--t-end {t_end}: must be positive")
