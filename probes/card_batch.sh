@@ -2,9 +2,10 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card, most wanted first: part 26 (~570 s, carry .whl and .prev: the
+# Waiting for a card: nothing yet. Parts 26 (~490 s, carry .whl and .prev: the
 # permutation's straight-line stages against .prev, the grid loop and the batch; CUDA
-# against the CPU twin on sedov-2d and the plate). .prev is 073f111 with probes/:
+# against the CPU twin on the plate, whose 38,930 steps took the step's 150 s) and 27
+# (~80 s: the twin on sedov-2d) ran on 2026-12-24 on an H200. .prev is 073f111 with probes/:
 # rm -rf .prev && mkdir .prev && git archive 073f111 sph studies reference probes | tar -x -C .prev
 # Parts 23, 24, 21 and 25 ran on 2026-12-24 on an H200 (docs/performance.md).
 # Part 22 with LIMIT22=540 (SPHERIC test 2 at 1.1 million particles, issue 36, n = 145
@@ -37,8 +38,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|1[0-9]|2[0-6]) ;;
-  *) echo "card_batch.sh: part must be 0 to 26, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|1[0-9]|2[0-7]) ;;
+  *) echo "card_batch.sh: part must be 0 to 27, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -360,5 +361,9 @@ for tree in head:. prev:.prev; do
   (cd ${tree#*:} && PYTHONPATH=/tmp/site:. timeout 100 python3 probes/batch_speed.py 32) > $OUT/batch_speed_${tree%%:*}.log 2>&1; snap
 done
 (time timeout 150 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=sedov-2d --scene=plate-2d) > $OUT/twin.log 2>&1; snap
+;;
+27)
+# CUDA against the CPU twin on sedov-2d alone (part 26's 150 s did the plate, not this)
+(time timeout 500 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin.log 2>&1; snap
 ;;
 esac
