@@ -18,6 +18,7 @@ import numba
 from sph import strength
 from sph import terms as T
 from sph.boundaries import make_boundary, modes_of, wrap_mask
+from sph.lagrangian import make_total_lagrangian
 from sph.neighbours import make_search
 from sph.pairs import (ALPHA, ALPHA_MIN, CFL, CFL_FORCE, ETA, G, GAMMA, HEAT_CAPACITY, JC_B, JC_C, JC_M, JC_N, SHEAR,
                        STRESS_EPS, SWITCH_SIGMA, T_MELT, T_ROOM, YIELD, make_eos, make_pairs)
@@ -51,11 +52,20 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     johnson_cook = "johnson-cook" in terms
     art = "artificial-stress" in terms
     corrected = "kernel-correction" in terms
+    total = "total-lagrangian" in terms
     eos = make_eos(terms)
     modes = modes_of(boundaries)
     search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
     edges = make_boundary(dim, modes)
     density_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)
+    if total:  # the density pass takes the strain, the forces its stress (sph.lagrangian)
+        strain_sums, stress_forces, strain_store = make_total_lagrangian(dim, kernel, search)
+
+        @numba.njit(inline="always")
+        def force_sums(i, lane, lanes, s):
+            a0, a1, a2 = stress_forces(i, lane, lanes, s)
+            return (a0, a1, a2, 0.0, 0.0, 0.0, 2.0 * s.c[i], (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+                    (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
     h_cap, after_drift, cell_of = search.h_cap, edges.after_drift, search.cell_of
 
     @numba.njit(inline="always")
@@ -137,7 +147,11 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
         for k in range(lo, hi):
             i = numba.uint64(k)
             if s.kind[i] != FROZEN:
-                solve_alone(i, True, 0, 0, 0, s)
+                if total:
+                    a, moment = strain_sums(i, s)
+                    strain_store(i, a, moment, s)
+                else:
+                    solve_alone(i, True, 0, 0, 0, s)
 
     @numba.njit(inline="always")
     def velocity_gradient(i, grad, moment, s):
@@ -148,28 +162,11 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
         signs, of v_j - v_i and of x_j - x_i, cancel. A moment matrix too far from
         the identity to invert safely (a particle nearly alone) keeps the plain sums."""
         if corrected:
-            xx, yy, zz, xy, xz, yz = moment
-            if dim == 1:
-                det = xx
-            elif dim == 2:
-                det = xx * yy - xy * xy
-            else:
-                det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz)
+            inverse, det = strength.symmetric_inverse(moment, dim)
             if abs(det) > 0.05:
                 if dim == 1:
-                    return (grad[0] / xx, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-                if dim == 2:
-                    ixx, iyy, ixy = yy / det, xx / det, -xy / det
-                    return (grad[0] * ixx + grad[1] * ixy, grad[0] * ixy + grad[1] * iyy, 0.0,
-                            grad[3] * ixx + grad[4] * ixy, grad[3] * ixy + grad[4] * iyy, 0.0, 0.0, 0.0, 0.0)
-                ixx, iyy, izz = (yy * zz - yz * yz) / det, (xx * zz - xz * xz) / det, (xx * yy - xy * xy) / det
-                ixy, ixz, iyz = (xz * yz - xy * zz) / det, (xy * yz - xz * yy) / det, (xy * xz - xx * yz) / det
-                g = grad
-                return (g[0] * ixx + g[1] * ixy + g[2] * ixz, g[0] * ixy + g[1] * iyy + g[2] * iyz,
-                        g[0] * ixz + g[1] * iyz + g[2] * izz, g[3] * ixx + g[4] * ixy + g[5] * ixz,
-                        g[3] * ixy + g[4] * iyy + g[5] * iyz, g[3] * ixz + g[4] * iyz + g[5] * izz,
-                        g[6] * ixx + g[7] * ixy + g[8] * ixz, g[6] * ixy + g[7] * iyy + g[8] * iyz,
-                        g[6] * ixz + g[7] * iyz + g[8] * izz)
+                    return (grad[0] / moment[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                return strength.times_symmetric(grad, inverse)
             k = -1.0
         else:
             k = -1.0 / s.rho[i]
@@ -391,6 +388,6 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
             "cell_of": cell_of, "keys": keys, "density": density, "forces": forces, "advance": advance,
             "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": "density-diffusion" in terms,
-            "elastic": elastic, "corrected": corrected,
+            "elastic": elastic, "corrected": corrected, "total_lagrangian": total,
             "divergence": continuity or switch, "density_sums": density_sums,
             "make_density_solver": make_density_solver, "force_sums": force_sums, "force_store": force_store}

@@ -285,6 +285,7 @@ def build(bodies, stamped=False):
     force_div = bodies["divergence"]
     elastic = bodies["elastic"]
     corrected = bodies["corrected"]
+    total = bodies["total_lagrangian"]
 
     @device
     def team_sums(busy, i, hi, lane, t, buf, s):
@@ -376,6 +377,12 @@ def build(bodies, stamped=False):
 
     @device
     def grid_density(step, s, w):
+        if total:  # a particle's strain a thread: its sums are 15 (the density's 1 to 4)
+            for i in range(cuda.grid(1), s.pid.size, cuda.gridsize(1)):
+                density(i, i + 1, s)
+            mark(w.stamps, step, 4)
+            cuda.cg.this_grid().sync()
+            return
         teams = cuda.blockDim.x // TEAM
         t = cuda.threadIdx.x
         slot, lane = cuda.blockIdx.x * teams + t // TEAM, t % TEAM

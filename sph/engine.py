@@ -19,8 +19,15 @@ from sph.neighbours import LEVELS_MAX
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
          "pressure-energy", "tait-eos", "gravity", "no-tension", "stiff-eos", "elastic", "von-mises",
-         "artificial-stress", "kernel-correction", "johnson-cook")
+         "artificial-stress", "kernel-correction", "johnson-cook", "total-lagrangian")
 DENSITY_TERMS = ("summation-density", "continuity-density")
+# a total-Lagrangian solid's only companions: its density is rho0 / det F, its pressure
+# and shear stress Saint Venant-Kirchhoff's with K = rho0 c0^2 and G = shear
+TOTAL_LAGRANGIAN = ("total-lagrangian", "momentum", "stiff-eos")
+# total-lagrangian: the cells are this much larger than a support, so that a pair of the
+# reference lattice stays among a particle's candidates while the solid stretches by up
+# to half (its pairs are those of the reference positions, wherever the particles are)
+STRETCH_MARGIN = 1.5
 BOUNDARIES = tuple(BOUNDARY_MODES)
 BACKENDS = ("auto", "cpu", "cuda")
 # float32 stores in 4 bytes the fields a step recomputes or only reads (m, h, p, c, the
@@ -144,7 +151,8 @@ class Scene:
                 bad(name, getattr(self, name), "must be > 0")
         if not self.g >= 0.0:
             bad("g", self.g, "must be >= 0 (gravity pulls down the last axis)")
-        for name, term in (("shear", "elastic"), ("yield_stress", "von-mises"), ("dp", "artificial-stress")):
+        strength = "total-lagrangian" if "total-lagrangian" in self.terms else "elastic"
+        for name, term in (("shear", strength), ("yield_stress", "von-mises"), ("dp", "artificial-stress")):
             value = getattr(self, name)
             if not (value > 0.0 if term in self.terms else value >= 0.0):
                 bad(name, value, f"must be {'> 0 with ' + term if term in self.terms else '>= 0'}")
@@ -186,6 +194,9 @@ class Scene:
                 bad(f"pos[{k}]", (float(self.pos[k].min()), float(self.pos[k].max())),
                     f"a {mode} axis's particles must lie in [{lo}, {hi}{')' if mode == 'periodic' else ']'}")
         check_terms(self.terms)
+        if "total-lagrangian" in self.terms and any(mode != "free" for mode in self.boundaries):
+            bad("boundary", list(self.boundaries), "total-lagrangian is built for a solid in free space: "
+                "every axis free (its pairs are the reference lattice's, with no images)")
         if "viscosity-switch" in self.terms and (not 0.0 <= self.alpha_min <= self.alpha or self.alpha == 0.0):
             bad("alpha_min", self.alpha_min, f"the switch needs 0 <= alpha_min <= alpha = {self.alpha} > 0")
 
@@ -198,6 +209,12 @@ def check_terms(terms):
     unknown = [t for t in terms if t not in TERMS]
     if unknown:
         bad(f"unknown term; known: {', '.join(TERMS)}", unknown[0])
+    if "total-lagrangian" in terms:
+        other = [t for t in terms if t not in TOTAL_LAGRANGIAN]
+        if other or len(set(terms)) != len(TOTAL_LAGRANGIAN):
+            bad(f"total-lagrangian is a solid's whole method, with exactly {', '.join(TOTAL_LAGRANGIAN)} "
+                "(its density comes from the deformation, its stress from Saint Venant-Kirchhoff's law)")
+        return
     if sum(t in DENSITY_TERMS for t in terms) != 1:
         bad(f"need exactly one of {', '.join(DENSITY_TERMS)}")
     if "momentum" not in terms:
@@ -258,7 +275,8 @@ def _grid(scene):
     number of cells of all levels. Particles that later leave the box are clamped into
     its edge cells, which keeps every pair within reach (see neighbours.coord)."""
     dim = scene.dim
-    support = SUPPORT * float(np.max(scene.h)) * (H_GROWTH if "adaptive-h" in scene.terms else 1.0)
+    growth = H_GROWTH if "adaptive-h" in scene.terms else STRETCH_MARGIN if "total-lagrangian" in scene.terms else 1.0
+    support = SUPPORT * float(np.max(scene.h)) * growth
     reach = reach_of(scene)
     size = support / reach
     lo = np.empty(dim)
@@ -336,6 +354,9 @@ def initial_state(scene):
     state.update({name: z((rows, n), np.float64) for name in ("S", "dS", "dS_old", "R")})
     state["eps_p"] = z((1 if "von-mises" in scene.terms else 0, n), np.float64)
     state.update({name: z((1 if "johnson-cook" in scene.terms else 0, n), np.float64) for name in ("rate", "heat")})
+    total = "total-lagrangian" in scene.terms
+    state["ref"] = np.array(scene.pos if total else z((0, n)), np.float64)
+    state["Q"] = z((dim * dim if total else 0, n), np.float64)
     state["nbr"] = z((list_rows(scene), n), np.uint32)
     return {k: state[k] for k in STATE}
 
@@ -352,7 +373,7 @@ def list_rows(scene):
 def eos_host(scene, rho, e):
     """(p, c) of the scene's equation of state, on the host."""
     if "stiff-eos" in scene.terms:
-        shear = scene.shear if "elastic" in scene.terms else 0.0
+        shear = scene.shear if "elastic" in scene.terms or "total-lagrangian" in scene.terms else 0.0
         return scene.c0**2 * (rho - scene.rho0), np.sqrt(scene.c0**2 + 4.0 * shear / (3.0 * rho))
     if "tait-eos" in scene.terms:
         ratio = rho / scene.rho0

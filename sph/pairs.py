@@ -68,8 +68,8 @@ LIST_ROWS = {1: 0, 2: 1 + 48, 3: 1 + 160}
 def lists_pairs(terms):
     """Whether the density pass can list the forces' pairs: fixed h (adaptive h solves
     h_i in the pass, and the forces reach max(h_i, h_j)) and summation density (with the
-    continuity equation the pass does not run)."""
-    return "adaptive-h" not in terms and "continuity-density" not in terms
+    continuity equation the pass does not run; a total-Lagrangian one takes other sums)."""
+    return "adaptive-h" not in terms and "summation-density" in terms
 
 
 def make_pairs(dim, kernel, terms, search, boundary):

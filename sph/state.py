@@ -9,7 +9,8 @@ Extents: "vector" (dim, N), "rows" ((k, N), k fixed by the scene's terms and 0 w
 has none of them, so that a gas or a liquid carries and sorts nothing for a solid: a
 solid's symmetric 3 x 3 tensors, TENSOR rows in the component order XX, YY, ZZ, XY, XZ,
 YZ, with elastic; its plastic strain, one row, with von-mises; its strain rate and
-temperature rise, one row each, with johnson-cook; the pair list,
+temperature rise, one row each, with johnson-cook; with total-lagrangian a particle's
+reference position (dim rows) and stress tensor (dim^2 rows); the pair list,
 sph.pairs.LIST_ROWS rows where the scene's terms allow one), "particle" (N,), "cell" (one per grid cell) and "case" (the
 control, grid and parameter values of one scene: stacked one row a case in a batch).
 Fields the sort does not carry are recomputed from the carried ones after it."""
@@ -56,6 +57,10 @@ FIELDS = (
     # johnson-cook: a solid's equivalent strain rate (from the forces) and temperature rise
     ("rate", "rows", False),
     ("heat", "rows", True),
+    # total-lagrangian: each particle's reference position, and its P M^-1 from the
+    # density pass (first Piola-Kirchhoff stress times the inverse moment matrix)
+    ("ref", "rows", True),
+    ("Q", "rows", False),
     # the density pass's list of each particle's neighbours for the forces (sph.pairs)
     ("nbr", "rows", False),
 )

@@ -131,3 +131,51 @@ def artificial_stress(sxx, syy, sxy, rho, eps):
     r1 = scale * s1 if s1 > 0.0 else 0.0
     r2 = scale * s2 if s2 > 0.0 else 0.0
     return r1 * c * c + r2 * sn * sn, r1 * sn * sn + r2 * c * c, (r1 - r2) * c * sn
+
+
+@numba.njit(inline="always")
+def symmetric_inverse(m, dim):
+    """(inverse, det) of a symmetric tensor (6-tuple) over its first `dim` axes, the
+    inverse's other components zero: a kernel-gradient correction's moment matrix."""
+    xx, yy, zz, xy, xz, yz = m
+    if dim == 1:
+        return (1.0 / xx, 0.0, 0.0, 0.0, 0.0, 0.0), xx
+    if dim == 2:
+        det = xx * yy - xy * xy
+        return (yy / det, xx / det, 0.0, -xy / det, 0.0, 0.0), det
+    det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz)
+    return ((yy * zz - yz * yz) / det, (xx * zz - xz * xz) / det, (xx * yy - xy * xy) / det,
+            (xz * yz - xy * zz) / det, (xy * yz - xz * yy) / det, (xy * xz - xx * yz) / det), det
+
+
+@numba.njit(inline="always")
+def times_symmetric(g, m):
+    """The 3 x 3 product g m of a full tensor (9-tuple, g[3 a + b]) and a symmetric one
+    (6-tuple)."""
+    xx, yy, zz, xy, xz, yz = m
+    return (g[0] * xx + g[1] * xy + g[2] * xz, g[0] * xy + g[1] * yy + g[2] * yz,
+            g[0] * xz + g[1] * yz + g[2] * zz, g[3] * xx + g[4] * xy + g[5] * xz,
+            g[3] * xy + g[4] * yy + g[5] * yz, g[3] * xz + g[4] * yz + g[5] * zz,
+            g[6] * xx + g[7] * xy + g[8] * xz, g[6] * xy + g[7] * yy + g[8] * yz,
+            g[6] * xz + g[7] * yz + g[8] * zz)
+
+
+@numba.njit(inline="always")
+def saint_venant_kirchhoff(f, lam, mu):
+    """(P, J): the first Piola-Kirchhoff stress P = F S (9-tuple) of a deformation
+    gradient F (9-tuple; a 2D scene's F_zz = 1, plane strain) under Saint Venant-
+    Kirchhoff's law, S = lam tr(E) I + 2 mu E with Green-Lagrange's E = (F^T F - I) / 2,
+    and J = det F. The law holds for large rotations and small strains (a swinging plate's)."""
+    f0, f1, f2, f3, f4, f5, f6, f7, f8 = f
+    # C = F^T F, C_ab = sum_k F_ka F_kb
+    cxx = f0 * f0 + f3 * f3 + f6 * f6
+    cyy = f1 * f1 + f4 * f4 + f7 * f7
+    czz = f2 * f2 + f5 * f5 + f8 * f8
+    cxy = f0 * f1 + f3 * f4 + f6 * f7
+    cxz = f0 * f2 + f3 * f5 + f6 * f8
+    cyz = f1 * f2 + f4 * f5 + f7 * f8
+    exx, eyy, ezz = 0.5 * (cxx - 1.0), 0.5 * (cyy - 1.0), 0.5 * (czz - 1.0)
+    bulk = lam * (exx + eyy + ezz)
+    s = (bulk + 2.0 * mu * exx, bulk + 2.0 * mu * eyy, bulk + 2.0 * mu * ezz, mu * cxy, mu * cxz, mu * cyz)
+    det = f0 * (f4 * f8 - f5 * f7) - f1 * (f3 * f8 - f5 * f6) + f2 * (f3 * f7 - f4 * f6)
+    return times_symmetric(f, s), det

@@ -164,10 +164,11 @@ def plate_measures(sol):
             "decay": peaks[-1] / peaks[0] if len(peaks) >= 2 else np.nan}
 
 
-def plate_figure(solutions, problem, path, references=()):
+def plate_figure(solutions, problem, path, references=(), scene=None):
     """The tip's deflection against time for runs at several resolutions, beside the
     thin-plate swing (amplitude tip speed / omega at the thin-plate period) and the
-    periods of `references` ((label, period) pairs) marked on the time axis."""
+    periods of `references` ((label, period) pairs) marked on the time axis; titled by
+    the scene's name where it is not the problem's."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -187,7 +188,7 @@ def plate_figure(solutions, problem, path, references=()):
     ax.set_ylabel("tip deflection (mm)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    ax.set_title(f"{problem.name}: Gray's plate, tip speed {problem.tip_speed:.3f} m/s; n particles across its "
+    ax.set_title(f"{scene or problem.name}: Gray's plate, tip speed {problem.tip_speed:.3f} m/s; n particles across its "
                  f"{problem.plate['thickness']} m")
     fig.tight_layout()
     _save(fig, path)

@@ -18,11 +18,13 @@ from studies.run.solid import run_piston, run_plate, run_rings, run_taylor
 
 # n across the 1 cm bar: the precursor's plateau between the waves is some 1.3 mm at
 # t_end, 13 spacings at n = 100 and 420 at 3200; the plate's n across its thickness, 6 to
-# 12 (some 450 to 2800 particles; 12 takes some 7 minutes on two cores); the rings' n
+# 12 (some 450 to 2800 particles; 12 takes some 7 minutes on two cores), and by
+# total-Lagrangian SPH 6 to 20 (360 to 5,000 particles, 20 some 8 minutes); the rings' n
 # across a ring's width, with Monaghan's artificial stress and without it; the Taylor
 # bar's n across its diameter (1,404 to 11,024 particles, 10 s to some 3 minutes on two
 # cores)
 PLAN = {"piston-1d": (100, 200, 400, 800, 1600, 3200), "piston-2d": (200, 400, 800), "plate-2d": (6, 8, 10, 12),
+        "plate-2d-tl": (6, 8, 10, 12, 16, 20),
         "rings-2d": (10, 14), "rings-2d-plain": (10,), "taylor-bar-3d": (8, 12, 16)}
 PISTON = ("U1_error", "U2_error", "sigma1_error", "sigma2_error", "L1_sigma")
 PLATE = ("period", "period_ratio", "decay")
@@ -36,6 +38,8 @@ RUNNERS = {"plate": run_plate, "rings": run_rings, "piston": run_piston, "taylor
 # the shot of its speed, Johnson & Cook's where both measured one
 SPEEDS = {"taylor-bar-3d": (89.0, 123.0, 130.0, 153.0, 183.0, 190.0, 204.0, 210.0)}
 SPEED_N = 12
+# the plate scenes whose periods are fitted against n, and the prefix of each fit's attrs
+PLATE_FITS = {"plate-2d": "plate", "plate-2d-tl": "plate_tl"}
 
 
 def run(out, plan=PLAN, backend="auto", stream=print, keep_every=KEEP_EVERY):
@@ -85,10 +89,11 @@ def summarize(solutions):
                                          f"{report.PERIOD_TARGET:.0%} of the thin-plate one; Taylor bar: Lf / L0 "
                                          f"within {report.TAYLOR_LENGTH_TARGET:.0%}, the foot within "
                                          f"{report.TAYLOR_FOOT_TARGET:.0%} of the shot's (issue 37)"})
-    plate = table.where(table["scene"] == "plate-2d", drop=True)
-    if plate.sizes["case"] >= 3:
-        fit = report.period_limit(plate["n"].values, plate["period"].values, problems.load("plate-2d"))
-        table.attrs.update({f"plate_{k}": v for k, v in fit.items()})
+    for name, prefix in PLATE_FITS.items():
+        plate = table.where(table["scene"] == name, drop=True)
+        if plate.sizes["case"] >= 3:
+            fit = report.period_limit(plate["n"].values, plate["period"].values, problems.load("plate-2d"))
+            table.attrs.update({f"{prefix}_{k}": v for k, v in fit.items()})
     return table
 
 
@@ -122,12 +127,14 @@ def markdown(table):
     if plate:
         lines += ["", "| case | particles | steps | time loop (s) | period (s) | over thin-plate | "
                   "last swing over first |", "|---|---|---|---|---|---|---|"] + plate
-        if "plate_limit" in table.attrs:
-            a = table.attrs
-            lines += ["", f"Plate period fitted as T_inf + c n^-p over n = {a['plate_n']}: T_inf = "
-                      f"{a['plate_limit']:.4f} s ({a['plate_limit_ratio']:.3f} of the thin-plate "
-                      f"{a['plate_thin']:.4f} s, {a['plate_limit'] / a['plate_timoshenko']:.3f} of Timoshenko's "
-                      f"{a['plate_timoshenko']:.4f} s), order p = {a['plate_order']:.2f}."]
+        a = table.attrs
+        for name, prefix in PLATE_FITS.items():
+            if f"{prefix}_limit" in a:
+                fit = {k: a[f"{prefix}_{k}"] for k in ("n", "limit", "limit_ratio", "thin", "timoshenko", "order")}
+                lines += ["", f"{name} period fitted as T_inf + c n^-p over n = {fit['n']}: T_inf = "
+                          f"{fit['limit']:.4f} s ({fit['limit_ratio']:.3f} of the thin-plate {fit['thin']:.4f} s, "
+                          f"{fit['limit'] / fit['timoshenko']:.3f} of Timoshenko's {fit['timoshenko']:.4f} s), "
+                          f"order p = {fit['order']:.2f}."]
     if rings:
         lines += ["", "| case | particles | steps | time loop (s) | left ring's u at the end / at the start | "
                   "pieces | least share of a ring in its largest piece | total energy change |",
@@ -151,9 +158,10 @@ def figures(solutions, table, out):
             report.taylor_figure(chosen, problem, out / f"{name}.png")
         elif problem.kind == "plate":
             refs = [("Timoshenko", report.timoshenko(problem))]
-            if "plate_limit" in table.attrs:
-                refs.append(("SPH, fitted n -> inf", table.attrs["plate_limit"]))
-            report.plate_figure(chosen, problem, out / f"{name}.png", refs)
+            limit = f"{PLATE_FITS.get(name, '')}_limit"
+            if limit in table.attrs:
+                refs.append(("SPH, fitted n -> inf", table.attrs[limit]))
+            report.plate_figure(chosen, problem, out / f"{name}.png", refs, scene=name)
         else:
             report.piston_figure(chosen, problem, out / f"{name}.png")
     if ring_runs:

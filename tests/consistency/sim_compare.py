@@ -34,6 +34,7 @@ CASES = {
     "plane-2d": (None, {}, "summation"),
     "dam-break-liquid": ("dam-break-2d", {"n": 6}, "continuity"),
     "solid-2d": (None, {}, "continuity"),
+    "solid-tl": ("plate-2d-tl", {"n": 2}, None),
 }
 
 # cases whose particles are put out of cell order after init, so that the first step's
@@ -45,7 +46,7 @@ GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
          "walls-summation": GRID + ("cuda-grid-stamped",), "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
          "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID,
-         "solid-2d": GRID}
+         "solid-2d": GRID, "solid-tl": GRID}
 
 
 def _plane_2d():
@@ -110,9 +111,12 @@ def compare(name):
         scene = _solid_2d() if name == "solid-2d" else _plane_2d()
     else:
         problem, method = scenes.method_for(problem_name, over)
-        scene = scenes.build(problem, scenes.with_density(method, density))
+        scene = scenes.build(problem, method if density is None else scenes.with_density(method, density))
     bodies = engine.compiled_bodies(scene)
     host = engine.initial_state(scene)
+    if name == "solid-tl":  # bent and stretched from the start, so that its stress is finite
+        ref = host["ref"]
+        host["pos"] = np.array([1.01 * ref[0], ref[1] + 2.0 * ref[0] ** 2])
     out = {}
     # the CPU last: by then the suite has often compiled the scene's CPU loops (sph/jit_cache.py)
     for key in PATHS[name] + ("cpu",):

@@ -161,6 +161,37 @@ def test_plate_period_converges_toward_thin_plate():
     assert (periods[6] - problem.period) / (periods[8] - problem.period) > (8 / 6) ** 0.7
 
 
+def test_total_lagrangian_plate_swings_at_the_prototypes_period_without_decay():
+    """plate-2d-tl at n = 6 over its first period: the period is the numpy prototype's
+    (probes/plate_tlsph.py --order 1 --n 6, an independent implementation of the same
+    equations on a kd-tree's pairs with its own time step: 1.1413 T_thin; the engine
+    measured 1.1414 over two periods, 1.1413 over this one), to 0.1%, the prototype's four
+    digits and the sampling of one period; and the swing keeps its amplitude (no
+    dissipation: measured 0.9996 over this period, 0.9997 over two)."""
+    import dataclasses
+    from studies.report.solid import plate_measures
+    problem, method = scenes.method_for("plate-2d-tl", {"n": 6})
+    problem = dataclasses.replace(problem, t_end=0.32)
+    e = plate_measures(run_plate(problem, method, backend="cpu")[0])
+    assert e["period_ratio"] == pytest.approx(1.1413, rel=1e-3), e
+    assert e["decay"] > 0.995, e
+
+
+@pytest.mark.slow
+def test_total_lagrangian_plate_meets_the_period_target():
+    """Issue 37's 3% from the thin-plate period, met at n = 20 by total-Lagrangian SPH
+    (measured in reports/solids/plate-tl: 1.046, 1.031 and 1.024 T_thin at n = 12, 16 and 20), the
+    period falling with n and staying above Timoshenko's (the thick plate's, 1.0096 T_thin),
+    which it converges to."""
+    from studies.report.solid import PERIOD_TARGET, plate_measures, timoshenko
+    periods = {}
+    for n in (12, 16, 20):
+        problem, method = scenes.method_for("plate-2d-tl", {"n": n})
+        periods[n] = plate_measures(run_plate(problem, method, backend="cpu")[0])["period"]
+    assert timoshenko(problem) < periods[20] < periods[16] < periods[12]
+    assert abs(periods[20] / problem.period - 1.0) < PERIOD_TARGET, periods
+
+
 def test_rings_rebound_whole_with_artificial_stress():
     """Five particles across each ring (h = 1.5 dx, Monaghan's epsilon = 0.3, n = 4): the
     rings part again (measured: the left ring ends at -0.67 of its approach velocity;
