@@ -38,8 +38,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|1[0-9]|2[0-7]) ;;
-  *) echo "card_batch.sh: part must be 0 to 27, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|1[0-9]|2[0-8]) ;;
+  *) echo "card_batch.sh: part must be 0 to 28, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -365,5 +365,15 @@ done
 27)
 # CUDA against the CPU twin on sedov-2d alone (part 26's 150 s did the plate, not this)
 (time timeout 500 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin.log 2>&1; snap
+;;
+28)
+# total-Lagrangian SPH (plate-2d-tl): CUDA against the CPU twin at n = 6, then the plate's
+# period at 24 to 64 across on the card (the solid study's runner, resumable; its runs
+# and figure under $OUT/plate-tl)
+(time timeout 200 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=plate-2d-tl) > $OUT/twin.log 2>&1; snap
+(time timeout 360 python3 -c "
+from studies.run import solid_study
+solid_study.run('$OUT/plate-tl', {'plate-2d-tl': (24, 32, 48, 64)}, 'cuda', stream=lambda l: print(l, flush=True))
+") > $OUT/plate-tl.log 2>&1; snap
 ;;
 esac
