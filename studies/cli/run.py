@@ -162,7 +162,8 @@ def _run_solid(problem, method, args, keep):
     except SimulationError as err:
         raise FloatingPointError(str(err)) from None
     print(f"backend: {result['backend']} ({result['device']}), JIT {result['compile_s']:.2f} s")
-    print(f"{problem.name}: {sol.attrs['n_fluid']} particles (n = {method['n']}), steps={sol.attrs['steps']}, "
+    scene = Path(args.scene).stem
+    print(f"{scene}: {sol.attrs['n_fluid']} particles (n = {method['n']}), steps={sol.attrs['steps']}, "
           f"time loop {sol.attrs['wall_s']:.2f} s")
     label = f"sph, n = {method['n']}"
     if problem.kind == "rings":
@@ -189,7 +190,8 @@ def _run_solid(problem, method, args, keep):
               f"thin-plate {problem.period:.4f} s (Timoshenko {report.timoshenko(problem):.4f} s); last swing "
               f"over first {e['decay']:.3f}")
         if args.plot:
-            report.plate_figure({label: sol}, problem, args.plot, [("Timoshenko", report.timoshenko(problem))])
+            report.plate_figure({label: sol}, problem, args.plot, [("Timoshenko", report.timoshenko(problem))],
+                                scene=scene)
     else:
         e = report.piston_measures(sol, problem)
         print(f"precursor speed {e['U1_error']:+.2%}, plastic wave {e['U2_error']:+.2%}, HEL stress "

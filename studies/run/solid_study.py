@@ -105,9 +105,7 @@ def _taylor_row(sol, problem):
 
 
 def markdown(table):
-    lines = ["| case | particles | steps | time loop (s) | precursor speed | plastic wave speed | HEL stress | "
-             "plateau stress | L1(sigma) / abs(sigma_2) |", "|---|---|---|---|---|---|---|---|---|"]
-    plate, rings, taylor = [], [], []
+    pistons, plate, rings, taylor = [], [], [], []
     for k, case in enumerate(table["case"].values):
         r = {m: float(table[m].values[k]) for m in METRICS}
         head = f"| {case} | {r['n_particles']:.0f} | {r['steps']:.0f} | {r['wall_s']:.2f} | "
@@ -122,8 +120,12 @@ def markdown(table):
             taylor.append(head + f"{table['speed'].values[k]:g} | {r['length_ratio']:.3f} | {shot} | "
                           f"{r['length_error']:+.1%} | {r['foot_ratio']:.3f} | {foot} | {r['kinetic_left']:.1e} |")
         elif np.isfinite(r["U1_error"]):
-            lines.append(head + f"{r['U1_error']:+.2%} | {r['U2_error']:+.2%} | {r['sigma1_error']:+.2%} | "
-                         f"{r['sigma2_error']:+.3%} | {r['L1_sigma']:.2e} |")
+            pistons.append(head + f"{r['U1_error']:+.2%} | {r['U2_error']:+.2%} | {r['sigma1_error']:+.2%} | "
+                           f"{r['sigma2_error']:+.3%} | {r['L1_sigma']:.2e} |")
+    lines = []
+    if pistons:
+        lines += ["| case | particles | steps | time loop (s) | precursor speed | plastic wave speed | HEL stress | "
+                  "plateau stress | L1(sigma) / abs(sigma_2) |", "|---|---|---|---|---|---|---|---|---|"] + pistons
     if plate:
         lines += ["", "| case | particles | steps | time loop (s) | period (s) | over thin-plate | "
                   "last swing over first |", "|---|---|---|---|---|---|---|"] + plate
@@ -143,7 +145,7 @@ def markdown(table):
         lines += ["", "| case | particles | steps | time loop (s) | speed (m/s) | Lf / L0 | shot | length from "
                   "the shot's | Dfoot / D0 | foot from the shot's | kinetic energy left |",
                   "|---|---|---|---|---|---|---|---|---|---|---|"] + taylor
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines).lstrip("\n") + "\n"
 
 
 def figures(solutions, table, out):

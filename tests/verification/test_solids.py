@@ -180,7 +180,7 @@ def test_total_lagrangian_plate_swings_at_the_prototypes_period_without_decay():
 @pytest.mark.slow
 def test_total_lagrangian_plate_meets_the_period_target():
     """Issue 37's 3% from the thin-plate period, met at n = 20 by total-Lagrangian SPH
-    (measured in reports/solids/plate-tl: 1.046, 1.031 and 1.024 T_thin at n = 12, 16 and 20), the
+    (measured in reports/solids/plate-tl: 1.046, 1.031 and 1.023 T_thin at n = 12, 16 and 20), the
     period falling with n and staying above Timoshenko's (the thick plate's, 1.0096 T_thin),
     which it converges to."""
     from studies.report.solid import PERIOD_TARGET, plate_measures, timoshenko
