@@ -2,7 +2,9 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: nothing yet. Parts 26 (~490 s, carry .whl and .prev: the
+# Waiting for a card: nothing yet (part 28's n = 48 stopped at its limit; its run goes on
+# from the study's .keep only in the same machine's /tmp). Part 28 (plate-2d-tl: the twin
+# and 24 to 64 across, ~430 s to the limit) ran on 2026-12-24 on an H200. Parts 26 (~490 s, carry .whl and .prev: the
 # permutation's straight-line stages against .prev, the grid loop and the batch; CUDA
 # against the CPU twin on the plate, whose 38,930 steps took the step's 150 s) and 27
 # (~80 s: the twin on sedov-2d) ran on 2026-12-24 on an H200. .prev is 073f111 with probes/:
