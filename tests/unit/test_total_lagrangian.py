@@ -50,7 +50,8 @@ def full(f2, dim):
     return f
 
 
-@pytest.mark.parametrize("dim", [2, 3])
+# 3D compiles a scene specification of its own (18 s on the 2-core CI machine): slow
+@pytest.mark.parametrize("dim", [2, pytest.param(3, marks=pytest.mark.slow)])
 def test_a_uniform_deformation_is_exact_at_every_particle(dim):
     rng = np.random.default_rng(3)
     f2 = np.eye(dim) + 0.02 * rng.standard_normal((dim, dim))
