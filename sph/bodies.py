@@ -59,7 +59,8 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     edges = make_boundary(dim, modes)
     density_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)
     if total:  # the density pass takes the strain, the forces its stress (sph.lagrangian)
-        strain_sums, stress_forces, strain_store = make_total_lagrangian(dim, kernel, search)
+        strain_sums, stress_forces, strain_store = make_total_lagrangian(dim, kernel, search,
+                                                                         "quadratic-fit" in terms)
 
         @numba.njit(inline="always")
         def force_sums(i, lane, lanes, s):

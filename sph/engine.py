@@ -11,6 +11,7 @@ import numpy as np
 
 from sph import state as S
 from sph.bodies import make_bodies
+from sph.lagrangian import fit_rows, stress_rows
 from sph.boundaries import BOUNDARY_MODES, TRANSVERSE, mirror_codes, modes_of
 from sph.pairs import LIST_ROWS, PAR, lists_pairs
 from sph.kernels import KERNELS, SUPPORT
@@ -19,11 +20,13 @@ from sph.neighbours import LEVELS_MAX
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
          "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
          "pressure-energy", "tait-eos", "gravity", "no-tension", "stiff-eos", "elastic", "von-mises",
-         "artificial-stress", "kernel-correction", "johnson-cook", "total-lagrangian")
+         "artificial-stress", "kernel-correction", "johnson-cook", "total-lagrangian", "quadratic-fit")
 DENSITY_TERMS = ("summation-density", "continuity-density")
 # a total-Lagrangian solid's only companions: its density is rho0 / det F, its pressure
 # and shear stress Saint Venant-Kirchhoff's with K = rho0 c0^2 and G = shear
 TOTAL_LAGRANGIAN = ("total-lagrangian", "momentum", "stiff-eos")
+# and its one option: the deformation gradient exact for quadratic fields (2D)
+TOTAL_LAGRANGIAN_OPTIONS = ("quadratic-fit",)
 # total-lagrangian: the cells are this much larger than a support, so that a pair of the
 # reference lattice stays among a particle's candidates while the solid stretches by up
 # to half (its pairs are those of the reference positions, wherever the particles are)
@@ -194,6 +197,8 @@ class Scene:
                 bad(f"pos[{k}]", (float(self.pos[k].min()), float(self.pos[k].max())),
                     f"a {mode} axis's particles must lie in [{lo}, {hi}{')' if mode == 'periodic' else ']'}")
         check_terms(self.terms)
+        if "quadratic-fit" in self.terms and self.dim != 2:
+            bad("terms", list(self.terms), f"quadratic-fit is built for 2D (its five monomials), not {self.dim}D")
         if "total-lagrangian" in self.terms and any(mode != "free" for mode in self.boundaries):
             bad("boundary", list(self.boundaries), "total-lagrangian is built for a solid in free space: "
                 "every axis free (its pairs are the reference lattice's, with no images)")
@@ -210,11 +215,14 @@ def check_terms(terms):
     if unknown:
         bad(f"unknown term; known: {', '.join(TERMS)}", unknown[0])
     if "total-lagrangian" in terms:
-        other = [t for t in terms if t not in TOTAL_LAGRANGIAN]
-        if other or len(set(terms)) != len(TOTAL_LAGRANGIAN):
+        other = [t for t in terms if t not in TOTAL_LAGRANGIAN + TOTAL_LAGRANGIAN_OPTIONS]
+        if other or not set(TOTAL_LAGRANGIAN) <= set(terms) or len(set(terms)) != len(terms):
             bad(f"total-lagrangian is a solid's whole method, with exactly {', '.join(TOTAL_LAGRANGIAN)} "
-                "(its density comes from the deformation, its stress from Saint Venant-Kirchhoff's law)")
+                f"and optionally {', '.join(TOTAL_LAGRANGIAN_OPTIONS)} (its density comes from the deformation, "
+                "its stress from Saint Venant-Kirchhoff's law)")
         return
+    if "quadratic-fit" in terms:
+        bad("quadratic-fit is an option of total-lagrangian")
     if sum(t in DENSITY_TERMS for t in terms) != 1:
         bad(f"need exactly one of {', '.join(DENSITY_TERMS)}")
     if "momentum" not in terms:
@@ -356,7 +364,10 @@ def initial_state(scene):
     state.update({name: z((1 if "johnson-cook" in scene.terms else 0, n), np.float64) for name in ("rate", "heat")})
     total = "total-lagrangian" in scene.terms
     state["ref"] = np.array(scene.pos if total else z((0, n)), np.float64)
-    state["Q"] = z((dim * dim if total else 0, n), np.float64)
+    quadratic = "quadratic-fit" in scene.terms
+    state["Q"] = z((stress_rows(dim, quadratic) if total else 0, n), np.float64)
+    state["fit"] = (fit_rows(np.asarray(scene.pos, np.float64), scene.h, scene.m, scene.rho0, scene.kernel)
+                    if quadratic else z((0, n), np.float64))
     state["nbr"] = z((list_rows(scene), n), np.uint32)
     return {k: state[k] for k in STATE}
 

@@ -10,7 +10,8 @@ has none of them, so that a gas or a liquid carries and sorts nothing for a soli
 solid's symmetric 3 x 3 tensors, TENSOR rows in the component order XX, YY, ZZ, XY, XZ,
 YZ, with elastic; its plastic strain, one row, with von-mises; its strain rate and
 temperature rise, one row each, with johnson-cook; with total-lagrangian a particle's
-reference position (dim rows) and stress tensor (dim^2 rows); the pair list,
+reference position (dim rows), stress tensor (dim^2 rows) and, with quadratic-fit, its
+fit's weights (10 rows); the pair list,
 sph.pairs.LIST_ROWS rows where the scene's terms allow one), "particle" (N,), "cell" (one per grid cell) and "case" (the
 control, grid and parameter values of one scene: stacked one row a case in a batch).
 Fields the sort does not carry are recomputed from the carried ones after it."""
@@ -61,6 +62,8 @@ FIELDS = (
     # density pass (first Piola-Kirchhoff stress times the inverse moment matrix)
     ("ref", "rows", True),
     ("Q", "rows", False),
+    # with quadratic-fit, the fit's weights B of each particle's reference neighbours
+    ("fit", "rows", True),
     # the density pass's list of each particle's neighbours for the forces (sph.pairs)
     ("nbr", "rows", False),
 )

@@ -19,12 +19,13 @@ from studies.run.solid import run_piston, run_plate, run_rings, run_taylor
 # n across the 1 cm bar: the precursor's plateau between the waves is some 1.3 mm at
 # t_end, 13 spacings at n = 100 and 420 at 3200; the plate's n across its thickness, 6 to
 # 12 (some 450 to 2800 particles; 12 takes some 7 minutes on two cores), and by
-# total-Lagrangian SPH 6 to 20 (360 to 5,000 particles, 20 some 8 minutes); the rings' n
+# total-Lagrangian SPH 6 to 20 (360 to 4,000 particles, 20 some 8 minutes), with the
+# quadratic fit 6 to 16; the rings' n
 # across a ring's width, with Monaghan's artificial stress and without it; the Taylor
 # bar's n across its diameter (1,404 to 11,024 particles, 10 s to some 3 minutes on two
 # cores)
 PLAN = {"piston-1d": (100, 200, 400, 800, 1600, 3200), "piston-2d": (200, 400, 800), "plate-2d": (6, 8, 10, 12),
-        "plate-2d-tl": (6, 8, 10, 12, 16, 20),
+        "plate-2d-tl": (6, 8, 10, 12, 16, 20), "plate-2d-tl-quadratic": (6, 8, 10, 12, 16),
         "rings-2d": (10, 14), "rings-2d-plain": (10,), "taylor-bar-3d": (8, 12, 16)}
 PISTON = ("U1_error", "U2_error", "sigma1_error", "sigma2_error", "L1_sigma")
 PLATE = ("period", "period_ratio", "decay")
@@ -39,7 +40,7 @@ RUNNERS = {"plate": run_plate, "rings": run_rings, "piston": run_piston, "taylor
 SPEEDS = {"taylor-bar-3d": (89.0, 123.0, 130.0, 153.0, 183.0, 190.0, 204.0, 210.0)}
 SPEED_N = 12
 # the plate scenes whose periods are fitted against n, and the prefix of each fit's attrs
-PLATE_FITS = {"plate-2d": "plate", "plate-2d-tl": "plate_tl"}
+PLATE_FITS = {"plate-2d": "plate", "plate-2d-tl": "plate_tl", "plate-2d-tl-quadratic": "plate_tlq"}
 
 
 def run(out, plan=PLAN, backend="auto", stream=print, keep_every=KEEP_EVERY):

@@ -35,6 +35,7 @@ CASES = {
     "dam-break-liquid": ("dam-break-2d", {"n": 6}, "continuity"),
     "solid-2d": (None, {}, "continuity"),
     "solid-tl": ("plate-2d-tl", {"n": 2}, None),
+    "solid-tl-quadratic": ("plate-2d-tl-quadratic", {"n": 4}, None),
 }
 
 # cases whose particles are put out of cell order after init, so that the first step's
@@ -46,7 +47,7 @@ GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
          "walls-summation": GRID + ("cuda-grid-stamped",), "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
          "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID,
-         "solid-2d": GRID, "solid-tl": GRID}
+         "solid-2d": GRID, "solid-tl": GRID, "solid-tl-quadratic": GRID}
 
 
 def _plane_2d():
@@ -114,7 +115,7 @@ def compare(name):
         scene = scenes.build(problem, method if density is None else scenes.with_density(method, density))
     bodies = engine.compiled_bodies(scene)
     host = engine.initial_state(scene)
-    if name == "solid-tl":  # bent and stretched from the start, so that its stress is finite
+    if name.startswith("solid-tl"):  # bent and stretched from the start, so that its stress is finite
         ref = host["ref"]
         host["pos"] = np.array([1.01 * ref[0], ref[1] + 2.0 * ref[0] ** 2])
     out = {}

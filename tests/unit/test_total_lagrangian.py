@@ -16,16 +16,18 @@ RHO0, C0, SHEAR = 1000.0, 50.0, 7.0e5
 LAM = RHO0 * C0 * C0 - 2.0 * SHEAR / 3.0
 
 
-def block(dim, side=7):
+def block(dim, side=7, quadratic=False):
     dx = 1.0 / side
     axis = (np.arange(side) + 0.5) * dx
     pos = np.array([g.ravel() for g in np.meshgrid(*[axis] * dim, indexing="ij")])
     count = pos.shape[1]
     return engine.Scene(pos=pos, vel=np.zeros((dim, count)), rho=np.full(count, RHO0), e=np.zeros(count),
-                        m=np.full(count, RHO0 * dx**dim), h=np.full(count, 1.3 * dx), gamma=7.0, t_end=1.0,
+                        m=np.full(count, RHO0 * dx**dim), h=np.full(count, (1.5 if quadratic else 1.3) * dx),
+                        gamma=7.0, t_end=1.0,
                         domain=(0.0, 1.0), boundary="free", box=((0.0, 1.0),) * (dim - 1),
                         transverse=("free",) * (dim - 1), kernel="wendland-c2",
-                        terms=("total-lagrangian", "momentum", "stiff-eos"), rho0=RHO0, c0=C0, shear=SHEAR)
+                        terms=("total-lagrangian", "momentum", "stiff-eos") + (("quadratic-fit",) if quadratic else ()),
+                        rho0=RHO0, c0=C0, shear=SHEAR)
 
 
 def rates_at(scene, deform):
@@ -74,6 +76,35 @@ def test_a_uniform_deformation_is_exact_at_every_particle(dim):
     assert np.max(np.abs(got["acc"])) > 0.1 * scale  # the free surface is pulled back
 
 
+def test_the_quadratic_fit_is_exact_for_a_bending_at_every_particle():
+    """A quadratic displacement (a bending's: u_y = k x^2 / 2, u_x = -k x y, plus a
+    stretch): with quadratic-fit F is its exact gradient at every particle, corners and
+    edges included, so each one's density is rho0 / det F(X_i); without it the edges'
+    are not (F exact for linear fields only)."""
+    k = 0.05
+
+    def bend(x):
+        return np.array([x[0] * 1.01 - k * x[0] * x[1], x[1] + 0.5 * k * x[0] ** 2])
+
+    def exact_rho(x):
+        fxx, fxy, fyx, fyy = 1.01 - k * x[1], -k * x[0], k * x[0], np.ones_like(x[0])
+        return RHO0 / (fxx * fyy - fxy * fyx)
+
+    got = rates_at(block(2, 9, quadratic=True), bend)
+    assert np.max(np.abs(got["rho"] / exact_rho(got["ref"]) - 1.0)) < 1e-12
+    x = got["ref"]
+    pressure = []
+    for fxx, fxy, fyx in zip(1.01 - k * x[1], -k * x[0], k * x[0]):
+        f = full(np.array([[fxx, fxy], [fyx, 1.0]]), 2)
+        pk, det = law(f)
+        pressure.append(-np.sum(pk * f) / (3.0 * det))
+    assert np.max(np.abs(got["p"] - np.array(pressure))) < 1e-10 * np.max(np.abs(pressure))
+    plain = rates_at(block(2, 9), bend)
+    assert np.max(np.abs(plain["rho"] / exact_rho(plain["ref"]) - 1.0)) > 1e-4
+    # the forces still sum to zero over the block: momentum is conserved pair by pair
+    assert np.max(np.abs(got["acc"] @ got["m"])) < 1e-12 * np.max(np.abs(got["acc"])) * got["m"].sum()
+
+
 def test_a_rigid_rotation_holds_no_stress():
     turn = math.radians(30.0)
     rot = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
@@ -96,10 +127,17 @@ def test_saint_venant_kirchhoff_matches_numpy():
 @pytest.mark.parametrize("terms,match", [
     (("total-lagrangian", "momentum", "stiff-eos", "continuity-density"), "whole method"),
     (("total-lagrangian", "momentum", "stiff-eos", "monaghan-viscosity"), "whole method"),
-    (("total-lagrangian", "momentum"), "whole method")])
+    (("total-lagrangian", "momentum"), "whole method"),
+    (("continuity-density", "momentum", "stiff-eos", "elastic", "quadratic-fit"), "an option of total-lagrangian")])
 def test_total_lagrangian_takes_no_other_terms(terms, match):
     with pytest.raises(engine.SceneError, match=match):
         engine.check_terms(terms)
+
+
+def test_the_quadratic_fit_is_2d_only():
+    scene = block(3, 4, quadratic=True)
+    with pytest.raises(engine.SceneError, match=r"quadratic-fit is built for 2D"):
+        scene.validate()
 
 
 def test_total_lagrangian_needs_free_axes():
