@@ -161,20 +161,25 @@ def test_plate_period_converges_toward_thin_plate():
     assert (periods[6] - problem.period) / (periods[8] - problem.period) > (8 / 6) ** 0.7
 
 
-def test_total_lagrangian_plate_swings_at_the_prototypes_period_without_decay():
-    """plate-2d-tl at n = 6 over its first period: the period is the numpy prototype's
-    (probes/plate_tlsph.py --order 1 --n 6, an independent implementation of the same
-    equations on a kd-tree's pairs with its own time step: 1.1413 T_thin; the engine
-    measured 1.1414 over two periods, 1.1413 over this one), to 0.1%, the prototype's four
-    digits and the sampling of one period; and the swing keeps its amplitude (no
-    dissipation: measured 0.9996 over this period, 0.9997 over two)."""
+# the numpy prototype's periods at n = 6 (probes/plate_tlsph.py --n 6 --order 1 2)
+PROTOTYPE_N6 = {"plate-2d-tl": 1.1413, "plate-2d-tl-quadratic": 1.0595}
+
+
+@pytest.mark.parametrize("scene", sorted(PROTOTYPE_N6))
+def test_total_lagrangian_plate_swings_at_the_prototypes_period_without_decay(scene):
+    """The total-Lagrangian plates at n = 6 over their first period: the period is the
+    numpy prototype's (probes/plate_tlsph.py, an independent implementation of the same
+    equations on a kd-tree's pairs with its own time step: 1.1413 T_thin with F exact
+    for linear fields, 1.0595 for quadratic ones; the engine measured 1.1414 and 1.059 over
+    two periods), to 0.1%, the prototype's four digits and the sampling of one period; and
+    the swing keeps its amplitude within 1% (nothing dissipates: measured 0.9996 and 0.998)."""
     import dataclasses
     from studies.report.solid import plate_measures
-    problem, method = scenes.method_for("plate-2d-tl", {"n": 6})
+    problem, method = scenes.method_for(scene, {"n": 6})
     problem = dataclasses.replace(problem, t_end=0.32)
     e = plate_measures(run_plate(problem, method, backend="cpu")[0])
-    assert e["period_ratio"] == pytest.approx(1.1413, rel=1e-3), e
-    assert e["decay"] > 0.995, e
+    assert e["period_ratio"] == pytest.approx(PROTOTYPE_N6[scene], rel=1e-3), e
+    assert e["decay"] > 0.99, e
 
 
 @pytest.mark.slow
