@@ -197,6 +197,20 @@ def test_total_lagrangian_plate_meets_the_period_target():
     assert abs(periods[20] / problem.period - 1.0) < PERIOD_TARGET, periods
 
 
+@pytest.mark.slow
+def test_quadratic_fit_plate_meets_the_period_target_from_12():
+    """With F exact for quadratic fields the 3% holds from n = 12 (measured in
+    reports/solids/plate-tl-quadratic: 1.0342 and 1.0287 T_thin at n = 10 and 12), the
+    period falling with n toward Timoshenko's."""
+    from studies.report.solid import PERIOD_TARGET, plate_measures, timoshenko
+    periods = {}
+    for n in (10, 12):
+        problem, method = scenes.method_for("plate-2d-tl-quadratic", {"n": n})
+        periods[n] = plate_measures(run_plate(problem, method, backend="cpu")[0])["period"]
+    assert timoshenko(problem) < periods[12] < periods[10]
+    assert abs(periods[12] / problem.period - 1.0) < PERIOD_TARGET, periods
+
+
 def test_rings_rebound_whole_with_artificial_stress():
     """Five particles across each ring (h = 1.5 dx, Monaghan's epsilon = 0.3, n = 4): the
     rings part again (measured: the left ring ends at -0.67 of its approach velocity;
