@@ -2,8 +2,9 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: nothing yet (part 28's n = 48 stopped at its limit; its run goes on
-# from the study's .keep only in the same machine's /tmp). Part 28 (plate-2d-tl: the twin
+# Waiting for a card: part 29 (~70 s: CUDA against the CPU twin with quadratic-fit).
+# Part 28's n = 48 stopped at its limit (its run goes on from the study's .keep only in
+# the same machine's /tmp). Part 28 (plate-2d-tl: the twin
 # and 24 to 64 across, ~430 s to the limit) ran on 2026-12-24 on an H200. Parts 26 (~490 s, carry .whl and .prev: the
 # permutation's straight-line stages against .prev, the grid loop and the batch; CUDA
 # against the CPU twin on the plate, whose 38,930 steps took the step's 150 s) and 27
@@ -40,8 +41,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|1[0-9]|2[0-8]) ;;
-  *) echo "card_batch.sh: part must be 0 to 28, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|1[0-9]|2[0-9]) ;;
+  *) echo "card_batch.sh: part must be 0 to 29, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -377,5 +378,9 @@ done
 from studies.run import solid_study
 solid_study.run('$OUT/plate-tl', {'plate-2d-tl': (24, 32, 48, 64)}, 'cuda', stream=lambda l: print(l, flush=True))
 ") > $OUT/plate-tl.log 2>&1; snap
+;;
+29)
+# the quadratic fit (plate-2d-tl-quadratic): CUDA against the CPU twin at n = 6 (~60 s)
+(time timeout 200 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=plate-2d-tl-quadratic) > $OUT/twin.log 2>&1; snap
 ;;
 esac

@@ -50,7 +50,8 @@ def _field_diffs(a, b):
 SMALLER = {"sod-2d": {"n": 200}, "sod-3d": {"n": 80}, "sedov-2d": {"n": 32}, "sedov-3d": {"n": 16},
            "noh-2d": {"n": 50}, "noh-3d": {"n": 20}, "noh-3d-adaptive": {"n": 20}, "square-pe": {"n": 16}, "gresho": {"n": 32},
            "hydrostatic-2d": {"n": 20}, "hydrostatic-3d": {"n": 10}, "dam-break-2d": {"n": 20}, "dam-break-2d-buchner": {"n": 40},
-           "rings-2d": {"n": 5}, "rings-2d-plain": {"n": 5}, "plate-2d-tl": {"n": 6}}
+           "rings-2d": {"n": 5}, "rings-2d-plain": {"n": 5}, "plate-2d-tl": {"n": 6},
+           "plate-2d-tl-quadratic": {"n": 6}}
 # catalog problems run with their default method beside the scenes: the planar 2D and 3D
 # tubes and the vortex
 PROBLEMS = ("sod-2d", "sod-3d", "gresho")
