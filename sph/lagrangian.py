@@ -138,9 +138,7 @@ def make_total_lagrangian(dim, kernel, search, quadratic=False):
         """F = A M^-1 (the axes a scene lacks unstretched), Saint Venant-Kirchhoff's P with
         the 3D Lame constants (plane strain in 2D), Q = P M^-1, rho = rho0 / det F, and
         the mean stress's pressure, -tr(P F^T) / (3 det F)."""
-        par = s.par
-        shear = par[SHEAR]
-        lam = par[RHO0] * par[C0] * par[C0] - 2.0 * shear / 3.0
+        lam, shear = lame(s.par)
         inverse, _ = strength.symmetric_inverse(moment, dim)
         f = strength.times_symmetric(a, inverse)
         f = (f[0], f[1], f[2], f[3], f[4] if dim > 1 else 1.0, f[5], f[6], f[7], f[8] if dim > 2 else 1.0)
@@ -166,6 +164,7 @@ def density_and_pressure(i, pk, f, det, s):
 
 @numba.njit(inline="always")
 def lame(par):
+    """Lame's lambda and G of a solid with bulk modulus rho0 c0^2 and shear modulus G."""
     shear = par[SHEAR]
     return par[RHO0] * par[C0] * par[C0] - 2.0 * shear / 3.0, shear
 
