@@ -34,7 +34,7 @@ H_TOLERANCE = 1e-10
 # kernels (Python): without the wrappers that convert a Python call's record, a scene
 # compiles in a fifth less time.
 WRAPPERS = {} if numba.config.ENABLE_CUDASIM else {"no_cpython_wrapper": True, "no_cfunc_wrapper": True}
-body = numba.njit(error_model="numpy", **WRAPPERS)
+body = numba.njit(error_model="numpy", _nrt=False, **WRAPPERS)
 
 
 def make_bodies(dim, kernel, terms, boundaries, reach):

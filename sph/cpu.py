@@ -26,7 +26,7 @@ _move = make_move(numba.njit(inline="always"))
 
 
 @numba.njit
-def _sort_by_keys(s, spare):
+def _sort_by_keys(s, w):
     """The cell lists from the keys, and the carried fields in key order. Independent of
     the scene's terms, so compiled once per process (per precision and dimension), not
     per scene."""
@@ -45,21 +45,30 @@ def _sort_by_keys(s, spare):
             break
     else:
         return
-    order = np.empty(n, dtype=np.int64)  # a counting sort, stable as a mergesort
-    slot = cell_start.copy()
+    order, slot = w.order, w.slot  # a counting sort, stable as a mergesort
+    for cell in range(cell_count.size):
+        slot[cell] = cell_start[cell]
     for i in range(n):
         order[slot[keys[i]]] = i
         slot[keys[i]] += 1
     for k in range(n):
-        _move(k, order[k], s, spare)
+        _move(k, order[k], s, w.spare)
     for k in range(n):
-        _move(k, k, spare, s)
+        _move(k, k, w.spare, s)
 
 
 # what the phases work in beside the state: the sort's spare copy of the carried fields,
-# and the number of shares a phase cuts the particles into, one a thread, set before each
-# call (jitted code that asks numba for the thread count cannot be cached on disk)
-Work = namedtuple("Work", ("spare", "shares"))
+# the number of shares a phase cuts the particles into, one a thread, set before each
+# call (jitted code that asks numba for the thread count cannot be cached on disk), and
+# the sort's order and cell cursors (made here: the loops are compiled without numba's
+# reference counting, which an allocation needs)
+Work = namedtuple("Work", ("spare", "shares", "order", "slot"))
+
+
+def make_work(host):
+    """The Work for the state `host` (a dict of its arrays)."""
+    return Work(record({**host, **{k: np.empty_like(host[k]) for k in PERMUTED}}), np.ones(1, dtype=np.int64),
+                np.empty(host["keys"].size, dtype=np.int64), np.empty(host["cell_start"].size, dtype=np.int64))
 
 
 def _shares(body):
@@ -88,7 +97,7 @@ def phases(bodies):
         if s.ctl[DONE] != 0.0:
             return
         keys_all(step, s, w)
-        _sort_by_keys(s, w.spare)
+        _sort_by_keys(s, w)
 
     @jit
     def forces_and_limit(step, s, w):
@@ -119,7 +128,7 @@ def build(bodies):
     close alone, what time_loop(0) does, so that a first rates need not compile the time
     loop (a third of a scene's compile, which tests of one evaluation do not use). Each
     compiles at its first call."""
-    jit = numba.njit(parallel=True, error_model="numpy")  # the bodies' arithmetic model
+    jit = numba.njit(parallel=True, error_model="numpy", _nrt=False)  # the bodies' arithmetic model
     plan = phases(bodies)
     rates, time_loop = make_step_plan(jit, plan, bodies["continuity"])
     close = plan["finish"]
@@ -148,8 +157,7 @@ class CpuBackend:
     def load(self, host):
         self.s = {k: np.array(v, copy=True) for k, v in host.items()}
         self.record = record(self.s)
-        self.work = Work(record({**self.s, **{k: np.empty_like(self.s[k]) for k in PERMUTED}}),
-                         np.ones(1, dtype=np.int64))
+        self.work = make_work(self.s)
         self.threads = ThreadChoice(self.policy)  # a run's own speeds: not the compiling warm-up's
         self.saved = None
 

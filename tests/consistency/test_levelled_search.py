@@ -9,10 +9,10 @@ import pytest
 
 from sph import engine
 from sph.boundaries import BOUNDARY_MODES, wrap_mask
-from sph.cpu import CpuBackend, _sort_by_keys
+from sph.cpu import CpuBackend, _sort_by_keys, make_work
 from sph.kernels import SUPPORT
 from sph.neighbours import make_search
-from sph.state import PERMUTED, record
+from sph.state import record
 from studies import scenes
 
 ADAPTIVE = ("summation-density", "momentum", "energy", "monaghan-viscosity", "adaptive-h")
@@ -35,13 +35,13 @@ def _visits(dim, modes):
                                                     search.segments, search.segment)
 
     @numba.njit
-    def visits(s, spare):
+    def visits(s, w):
         """Sort by cell; then, per slot, each particle's level and how often each slot is
         visited by its search."""
         n = s.pid.size
         for i in range(n):
             s.keys[i] = cell_of(i, s)
-        _sort_by_keys(s, spare)
+        _sort_by_keys(s, w)
         seen = np.zeros((n, n), dtype=np.int64)
         level = np.zeros(n, dtype=np.int64)
         for i in range(n):
@@ -68,8 +68,7 @@ def test_every_pair_within_the_larger_support_is_visited_once(dim, modes):
     scene = _scene(pos, h, modes)
     host = engine.initial_state(scene)
     s = record(host)
-    spare = record({**host, **{k: np.empty_like(host[k]) for k in PERMUTED}})
-    seen, level = _visits(dim, modes)(s, spare)
+    seen, level = _visits(dim, modes)(s, make_work(host))
     x, hs = host["pos"], host["h"]  # in slot order now
     sep = x[:, :, None] - x[:, None, :]
     for k, mode in enumerate(modes):

@@ -35,7 +35,7 @@ def test_a_periodic_box_needs_three_supports(supports, ok):
 
 @pytest.mark.parametrize("precision", engine.PRECISIONS)
 def test_the_cpu_sort_is_stable_and_builds_the_cell_lists(precision):
-    from sph.cpu import _sort_by_keys
+    from sph.cpu import _sort_by_keys, make_work
     from sph.state import PERMUTED, record
     rng = np.random.default_rng(3)
     n, ncells = 500, 37
@@ -48,8 +48,7 @@ def test_the_cpu_sort_is_stable_and_builds_the_cell_lists(precision):
     host["kind"] = rng.integers(0, 3, n).astype(np.int32)
     host.update(keys=keys, cell_start=np.zeros(ncells, np.int64), cell_count=np.zeros(ncells, np.int64))
     before = {k: v.copy() for k, v in host.items()}
-    spare = record({**host, **{k: np.empty_like(host[k]) for k in PERMUTED}})
-    _sort_by_keys(record(host), spare)
+    _sort_by_keys(record(host), make_work(host))
     order = np.argsort(keys, kind="stable")
     assert np.array_equal(host["pid"], order)
     for name in PERMUTED:
