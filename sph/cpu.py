@@ -124,18 +124,19 @@ def phases(bodies):
 
 
 def build(bodies):
-    """(rates, time_loop, settle) for one set of bodies (sph.step); settle is the step's
-    close alone, what time_loop(0) does, so that a first rates need not compile the time
-    loop (a third of a scene's compile, which tests of one evaluation do not use). Each
-    compiles at its first call."""
+    """(rates, time_loop, settle) for one set of bodies (sph.step); settle(ctl, fail) is the
+    step's close alone, what time_loop(0) does, so that a first rates need not compile the
+    time loop (a third of a scene's compile, which tests of one evaluation do not use). It
+    takes the two arrays the close reads, not the state: a wrapper that unboxes the whole
+    record from Python took ~1 s of compile. Each compiles at its first call."""
     jit = numba.njit(parallel=True, error_model="numpy", _nrt=False)  # the bodies' arithmetic model
     plan = phases(bodies)
     rates, time_loop = make_step_plan(jit, plan, bodies["continuity"])
-    close = plan["finish"]
+    finish = bodies["finish"]
 
-    @numba.njit(error_model="numpy")
-    def settle(s, w):
-        close(0, s, w)
+    @numba.njit(error_model="numpy", _nrt=False)
+    def settle(ctl, fail):
+        finish(ctl, fail)
 
     for compiled in (rates, time_loop, settle):
         jit_cache.install(compiled, bodies["spec"])
@@ -168,7 +169,7 @@ class CpuBackend:
     def init(self):
         self.work.shares[0] = numba.get_num_threads()
         self._rates(0, self.record, self.work)
-        self._settle(self.record, self.work)
+        self._settle(self.s["ctl"], self.s["fail"])
 
     def run_steps(self, steps):
         self.threads.run(self._run, steps, lambda: self.s["ctl"][STEPS])
