@@ -37,6 +37,10 @@ def _rates(terms, alpha0=None, **kw):
     return engine._sorted(be.fetch(("pid", "rho", "p", "c", "drho", "dalpha", "alpha", "acc", "de")))
 
 
+# slow: each of these two compiles a scene specification no other fast test uses (~10 and
+# ~15 s on 2 cores); the fast suite verifies density diffusion in the liquid tests and the
+# switch in sod-adaptive-switch's error and the isentropic vortex
+@pytest.mark.slow
 def test_density_diffusion_middle_particle():
     # continuity keeps the initial rho; middle particle 2.0 between two at 1.0, at rest
     rho = (1.0, 2.0, 1.0)
@@ -51,6 +55,7 @@ def test_density_diffusion_middle_particle():
     assert out["drho"][0] > 0 and out["drho"][2] > 0
 
 
+@pytest.mark.slow
 def test_viscosity_switch_rate():
     # particles converging on the middle one (v = +1, 0, -1), alpha started at 0.5 of a
     # maximum 1.5: dalpha = max(-div v, 0) (alpha_max - alpha) - (alpha - alpha_min) sigma c / h

@@ -81,6 +81,7 @@ def test_a_piston_stopped_past_its_middle_frame_goes_on_bit_for_bit(tmp_path):
         assert np.array_equal(again[q].values, whole[q].values), q
 
 
+@pytest.mark.slow  # a scene specification of its own (~21 s of compile); the 1D piston is in the fast suite
 def test_piston_2d_reproduces_the_1d_answer():
     """The laterally periodic box at n = 400: the waves' speeds and the plastic plateau
     within the targets; the HEL plateau, still converging at this n (measured: 3.7% off in
