@@ -2,8 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 30 (~550 s: part 29's twin with quadratic-fit, then the 3D scenes'
-# twins).
+# Waiting for a card: part 31 (~560 s: the 3D scenes' twins part 30 left). Part 30 ran on
+# 2026-12-24 on an H200 (the quadratic fit and hydrostatic-3d; its 110 s a 3D scene was short).
 # Part 28's n = 48 stopped at its limit (its run goes on from the study's .keep only in
 # the same machine's /tmp). Part 28 (plate-2d-tl: the twin
 # and 24 to 64 across, ~430 s to the limit) ran on 2026-12-24 on an H200. Parts 26 (~490 s, carry .whl and .prev: the
@@ -42,14 +42,20 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|30) ;;
-  *) echo "card_batch.sh: part must be 0 to 30, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[01]) ;;
+  *) echo "card_batch.sh: part must be 0 to 31, not '${1:-}'" >&2; exit 2 ;;
 30)
 # part 29's step, then CUDA against the CPU twin on the 3D scenes (none checked since the
 # grid loop's sort changed), one call each under its own limit so a slow one costs only itself
 (time timeout 200 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=plate-2d-tl-quadratic) > $OUT/twin.log 2>&1; snap
 for sc in sedov-3d noh-3d hydrostatic-3d noh-3d-adaptive sod-3d; do
   (time timeout 110 python3 -m probes.gpu_check $OUT/twin_$sc --seed-only --scenes-only --scene=$sc) > $OUT/twin_$sc.log 2>&1; snap
+done
+;;
+31)
+# CUDA against the CPU twin on the 3D scenes part 30's 110 s a scene did not finish
+for sc in sedov-3d noh-3d noh-3d-adaptive sod-3d; do
+  (time timeout 140 python3 -m probes.gpu_check $OUT/twin_$sc --seed-only --scenes-only --scene=$sc) > $OUT/twin_$sc.log 2>&1; snap
 done
 ;;
 esac
@@ -398,6 +404,12 @@ solid_study.run('$OUT/plate-tl', {'plate-2d-tl': (24, 32, 48, 64)}, 'cuda', stre
 (time timeout 200 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=plate-2d-tl-quadratic) > $OUT/twin.log 2>&1; snap
 for sc in sedov-3d noh-3d hydrostatic-3d noh-3d-adaptive sod-3d; do
   (time timeout 110 python3 -m probes.gpu_check $OUT/twin_$sc --seed-only --scenes-only --scene=$sc) > $OUT/twin_$sc.log 2>&1; snap
+done
+;;
+31)
+# CUDA against the CPU twin on the 3D scenes part 30's 110 s a scene did not finish
+for sc in sedov-3d noh-3d noh-3d-adaptive sod-3d; do
+  (time timeout 140 python3 -m probes.gpu_check $OUT/twin_$sc --seed-only --scenes-only --scene=$sc) > $OUT/twin_$sc.log 2>&1; snap
 done
 ;;
 esac
