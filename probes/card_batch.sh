@@ -44,20 +44,6 @@
 case "${1:-}" in
   [0-9]|[12][0-9]|3[01]) ;;
   *) echo "card_batch.sh: part must be 0 to 31, not '${1:-}'" >&2; exit 2 ;;
-30)
-# part 29's step, then CUDA against the CPU twin on the 3D scenes (none checked since the
-# grid loop's sort changed), one call each under its own limit so a slow one costs only itself
-(time timeout 200 python3 -m probes.gpu_check $OUT/twin --seed-only --scenes-only --scene=plate-2d-tl-quadratic) > $OUT/twin.log 2>&1; snap
-for sc in sedov-3d noh-3d hydrostatic-3d noh-3d-adaptive sod-3d; do
-  (time timeout 110 python3 -m probes.gpu_check $OUT/twin_$sc --seed-only --scenes-only --scene=$sc) > $OUT/twin_$sc.log 2>&1; snap
-done
-;;
-31)
-# CUDA against the CPU twin on the 3D scenes part 30's 110 s a scene did not finish
-for sc in sedov-3d noh-3d noh-3d-adaptive sod-3d; do
-  (time timeout 140 python3 -m probes.gpu_check $OUT/twin_$sc --seed-only --scenes-only --scene=$sc) > $OUT/twin_$sc.log 2>&1; snap
-done
-;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
