@@ -14,7 +14,7 @@ Each key has an index file of its own: numba numbers a function's data files by 
 the entries of its index, so two processes saving different keys at once could take the
 same data file, and a load would return the other scene's code. One key to a file, and
 writers at once write the same thing (numba writes both files through a rename).
-A save deletes the files of other engine sources or numba versions in its folder.
+A save deletes the files of other engine sources or numba settings in its folder.
 SPH_VERIFY_JIT_CACHE=0 turns it off; the files are in sph/__pycache__ (else numba's
 user-wide cache directory) and safe to delete.
 
@@ -56,18 +56,16 @@ TAG_DIGITS, KEY_DIGITS = 12, 16  # of the tag and the key in a file's name
 
 
 def build_tag():
-    """What every key shares: the sources of this package and numba's version. Part of the
-    file names, so files of other tags can go."""
-    return hashlib.sha256(repr((_package_digest(), numba.__version__)).encode()).hexdigest()[:TAG_DIGITS]
+    """What every key shares: the sources of this package, numba's version and the compile
+    options read from its config. Part of the file names, so files of other tags can go."""
+    c = numba.config
+    parts = (_package_digest(), numba.__version__, c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT)
+    return hashlib.sha256(repr(parts).encode()).hexdigest()[:TAG_DIGITS]
 
 
 def key_of(spec, name):
-    """The cache key of the compiled function `name` for the scene specification `spec`
-    under the compile options read from numba's config (the suite compiles at another
-    optimisation level than a study: the two sets of files stay side by side)."""
-    c = numba.config
-    options = (c.OPT, c.BOUNDSCHECK, c.DEBUGINFO_DEFAULT)
-    return hashlib.sha256(repr((spec, name, build_tag(), options)).encode()).hexdigest()
+    """The cache key of the compiled function `name` for the scene specification `spec`."""
+    return hashlib.sha256(repr((spec, name, build_tag())).encode()).hexdigest()
 
 
 _FILE = re.compile(rf"-([0-9a-f]{{{TAG_DIGITS}}})-[0-9a-f]{{{KEY_DIGITS}}}\.(?:[0-9]+\.nbc|nbi)$")

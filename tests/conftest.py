@@ -1,13 +1,6 @@
-import os
 from pathlib import Path
 
-# The suite compiles at LLVM's -O1 (unless NUMBA_OPT says otherwise), before anything
-# imports numba: a quarter less compile, most of the suite's time on two cores. Without
-# fast-math the optimisation level does not change an IEEE result, so the numbers are
-# those of -O3, to the bit (a slow test in tests/unit/test_jit_cache.py runs a scene at both).
-os.environ.setdefault("NUMBA_OPT", "1")
-
-import pytest  # noqa: E402
+import pytest
 
 DATA = Path(__file__).resolve().parent / "data"
 

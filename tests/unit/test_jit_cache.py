@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numba
 import numpy as np
-import pytest
 from numba.core.caching import FunctionCache
 
 import sph
@@ -148,23 +147,3 @@ def test_two_processes_name_their_compiled_functions_apart():
     first, second = (int(subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                                         check=True).stdout) for _ in range(2))
     assert first != second and min(first, second) >= 1 << 20
-
-
-@pytest.mark.slow
-def test_the_optimisation_level_does_not_change_a_result(tmp_path):
-    """The suite compiles at -O1 (tests/conftest.py), studies at numba's default -O3:
-    without fast-math LLVM keeps IEEE arithmetic at any level, so a run gives the same
-    numbers to the bit (measured on sedov-2d at 64^2 too, at -O0, -O1 and -O3)."""
-    import os
-    import subprocess
-    import sys
-    import xarray as xr
-    runs = {}
-    for level in ("1", "3"):
-        out = tmp_path / f"O{level}.nc"
-        subprocess.run([sys.executable, "-m", "studies.cli", "run", "sod-seed", "--out", str(out)], check=True,
-                       capture_output=True, env=dict(os.environ, NUMBA_OPT=level))
-        runs[level] = xr.load_dataset(out, engine="h5netcdf")
-    for name, field in runs["1"].data_vars.items():
-        np.testing.assert_array_equal(field.values, runs["3"][name].values, err_msg=name)
-    assert runs["1"].sizes == runs["3"].sizes and len(runs["1"].data_vars) >= 5
