@@ -123,13 +123,20 @@ def phases(bodies):
             "correct": correct_and_check, "finish": close, "done": jit(ended)}
 
 
+# numba pops the options from the dict it is given: a copy each build
+PRANGE_ONLY = {"prange": True, "comprehension": False, "reduction": False, "inplace_binop": False, "setitem": False,
+               "numpy": False, "stencil": False, "fusion": False}
+
+
 def build(bodies):
     """(rates, time_loop, settle) for one set of bodies (sph.step); settle(ctl, fail) is the
     step's close alone, what time_loop(0) does, so that a first rates need not compile the
     time loop (a third of a scene's compile, which tests of one evaluation do not use). It
     takes the two arrays the close reads, not the state: a wrapper that unboxes the whole
     record from Python took ~1 s of compile. Each compiles at its first call."""
-    jit = numba.njit(parallel=True, error_model="numpy", _nrt=False)  # the bodies' arithmetic model
+    # the bodies' arithmetic model; of numba's parallel passes only prange: the loops have
+    # no array expressions for the others to convert, and they cost compile time
+    jit = numba.njit(parallel=dict(PRANGE_ONLY), error_model="numpy", _nrt=False)
     plan = phases(bodies)
     rates, time_loop = make_step_plan(jit, plan, bodies["continuity"])
     finish = bodies["finish"]

@@ -164,6 +164,9 @@ def test_adaptive_h_solves_density_and_grad_h_forces():
     np.testing.assert_allclose(got["de"], 0.0, atol=1e-14)  # at rest: no work done
 
 
+# slow: a scene specification no other fast test uses (~22 s of compile on 2 cores); the fast
+# suite checks adaptive h against all pairs and pressure-energy against a hand sum above
+@pytest.mark.slow
 def test_adaptive_pressure_energy_against_all_pairs():
     """The same jittered lattice, moving, with pressure-energy and adaptive h: P_i, the
     grad-h coefficient A_i = h_i dP_i/dh_i / ((gamma - 1) d rho_i omega_i) and the rates
