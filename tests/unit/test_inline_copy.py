@@ -33,7 +33,8 @@ def test_installed_on_the_numba_it_was_written_for():
 def test_the_blocks_of_one_copy_share_one_scope():
     blocks = list(compiler.run_frontend(_clipped.py_func).blocks.values())
     assert len(blocks) > 3 and len({id(b.scope) for b in blocks}) == 1
-    assert len({id(copy.deepcopy(b).scope) for b in blocks}) == len(blocks)  # numba's own copy: one a block
+    numbas = [copy.deepcopy(b) for b in blocks]  # held: a freed copy's id can come back for the next
+    assert len({id(c.scope) for c in numbas}) == len(blocks)  # numba's own copy: one scope a block
     stack = inline_copy._memos()
     stack.append({})
     try:

@@ -126,9 +126,6 @@ def test_plate_periods_by_hand():
     assert plate.mode([-0.01, 0.0]) == pytest.approx([0.0, 0.0], abs=1e-12)
 
 
-# slow: a scene specification of its own (~22 s of compile on 2 cores); the fast suite
-# swings the total-Lagrangian plates and runs the 1D piston's kernel-corrected strength
-@pytest.mark.slow
 def test_plate_clamp_holds_and_carries_stress():
     """The clamp's held particles keep their place and zero velocity while their stress
     moves with the bending (the root carries the largest moment); the free end's column

@@ -35,9 +35,6 @@ def test_the_lattice_carries_equal_masses_at_both_densities():
     assert lattice.mass * pos.shape[1] == pytest.approx(0.25 * 4.0 + 0.75 * 1.0, rel=1e-12)
 
 
-# slow: a scene specification of its own (~27 s of compile on 2 cores); the fast suite
-# verifies pressure-energy on the seed's contact (tests/verification/test_sph_seed.py)
-@pytest.mark.slow
 def test_pressure_energy_keeps_the_square_at_rest_and_moving():
     still, _ = _run("square", 16)
     assert norms.pressure_uniformity(still, P0) <= 1e-2
