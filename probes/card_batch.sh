@@ -2,10 +2,10 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 32 (~560 s, carry .whl and .base: the rows trimmed to the
-# reach's ball against .base = 1604efb with probes/, the 3D and 2D step; the twin on
-# sedov-3d), then 33 (~400 s: the twins on noh-3d-adaptive and sedov-2d). Part 31 ran on
-# 2026-12-25 on an H100 (noh-3d-adaptive's twin did not finish in 140 s). Part 30 ran on
+# Waiting for a card: none. Part 34 (~380 s, carry .whl and .base = 1604efb with probes/: the
+# float32 screen of the pair loops' candidates against .base, the 3D and 2D step, the twin
+# on sedov-3d) ran on 2026-12-25 on an H100, and parts 31-33 (part 32's trimmed rows were
+# reverted after it). Part 30 ran on
 # 2026-12-24 on an H200 (the quadratic fit and hydrostatic-3d; its 110 s a 3D scene was short).
 # Part 28's n = 48 stopped at its limit (its run goes on from the study's .keep only in
 # the same machine's /tmp). Part 28 (plate-2d-tl: the twin
@@ -45,8 +45,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-3]) ;;
-  *) echo "card_batch.sh: part must be 0 to 33, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-4]) ;;
+  *) echo "card_batch.sh: part must be 0 to 34, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -404,7 +404,8 @@ done
 32)
 # the search's rows trimmed to the reach's ball (issue 38): the 3D step at 1e6 and 1e7 and
 # the 2D step at 1e7 at HEAD and at .base (1604efb, the whole cube of cells, with probes/:
-# carry .base) on one card, then CUDA against the CPU twin on sedov-3d
+# carry .base) on one card, then CUDA against the CPU twin on sedov-3d (the change was
+# reverted: git apply reports/perf/h100_2026-12-25_trim/rows_trimmed_to_the_ball.patch first)
 b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
 bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
 b 130 3 "1e6 1e7" step3d_trim
@@ -418,5 +419,18 @@ bb 75 2 1e7 step2d_base
 # with the trimmed rows
 (time timeout 280 python3 -m probes.gpu_check $OUT/twin_noh-3d-adaptive --seed-only --scenes-only --scene=noh-3d-adaptive) > $OUT/twin_noh-3d-adaptive.log 2>&1; snap
 (time timeout 120 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+34)
+# the pair loops' float32 screen of their candidates (issue 38): the 3D step at 1e6 and 1e7
+# at HEAD and at .base (1604efb, no screen, with probes/: carry .base) on one card, CUDA
+# against the CPU twin on sedov-3d, then the 2D step at 1e7 at both (the change was
+# reverted: git apply reports/perf/h100_2026-12-25_screen/float32_screen.patch first)
+b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
+bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
+b 130 3 "1e6 1e7" step3d_screen
+bb 110 3 "1e6 1e7" step3d_base
+(time timeout 140 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
+b 70 2 1e7 step2d_screen
+bb 70 2 1e7 step2d_base
 ;;
 esac
