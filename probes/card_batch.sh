@@ -2,7 +2,9 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: none. Part 34 (~380 s, carry .whl and .base = 1604efb with probes/: the
+# Waiting for a card: part 35 (~560 s at most, carry .whl and .base = 1604efb with probes/: the
+# periodic image by a compare instead of a division, against .base: the 3D and 2D step,
+# the twin on sedov-3d and sedov-2d). Part 34 (~380 s, carry .whl and .base = 1604efb with probes/: the
 # float32 screen of the pair loops' candidates against .base, the 3D and 2D step, the twin
 # on sedov-3d) ran on 2026-12-25 on an H100, and parts 31-33 (part 32's trimmed rows were
 # reverted after it). Part 30 ran on
@@ -45,8 +47,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-4]) ;;
-  *) echo "card_batch.sh: part must be 0 to 34, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-5]) ;;
+  *) echo "card_batch.sh: part must be 0 to 35, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -432,5 +434,18 @@ bb 110 3 "1e6 1e7" step3d_base
 (time timeout 140 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 b 70 2 1e7 step2d_screen
 bb 70 2 1e7 step2d_base
+;;
+35)
+# the periodic minimum image by a compare, not a float64 division a candidate (issue 38):
+# the 3D step at 1e6 and 1e7 and the 2D step at 1e7 at HEAD and at .base (1604efb, with
+# probes/: carry .base) on one card, then CUDA against the CPU twin on sedov-3d and sedov-2d
+b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision $4 --out $OUT/$5.nc > $OUT/$5.log 2>&1; snap; }
+bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
+b 120 3 "1e6 1e7" float64 step3d_compare
+bb 110 3 "1e6 1e7" step3d_base
+b 65 2 1e7 float64 step2d_compare
+bb 65 2 1e7 step2d_base
+(time timeout 130 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
+(time timeout 90 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 esac

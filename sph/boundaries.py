@@ -13,7 +13,6 @@ well, and near a corner of walls the images across each of them and across both:
 mirror code holds, per axis k, 0 (no mirror), 1 (the lower wall) or 2 (the upper) in bits
 2k and 2k + 1. An image within reach of i is a neighbour within reach of i mirrored, so
 the cells around i hold every candidate."""
-import math
 from types import SimpleNamespace
 
 import numba
@@ -66,7 +65,12 @@ def make_boundary(dim, modes):
 
     @numba.njit(inline="always")
     def axis_separation(i, j, k, s, mirror):
-        """x_i - x_j along axis k: the periodic minimum image, or to j's mirror image."""
+        """x_i - x_j along axis k: the periodic minimum image, or to j's mirror image.
+        Both particles lie in the periodic box (after_drift), so the image is at most one
+        period away: a compare, where r - period floor(r / period + 0.5) took a float64
+        division for every candidate. The two differ only where |r| rounds to half a
+        period, more than a support (a periodic axis spans several), so no pair sum
+        sees it."""
         side = (mirror >> (2 * k)) & 3
         if side == 1:
             return s.pos[k, i] - (2.0 * s.grid_f[wall_lo + k] - s.pos[k, j])
@@ -75,7 +79,10 @@ def make_boundary(dim, modes):
         r = s.pos[k, i] - s.pos[k, j]
         if (wrap >> k) & 1:
             period = s.grid_f[2 * dim + k]
-            return r - period * math.floor(r / period + 0.5)
+            if r >= 0.5 * period:
+                return r - period
+            if r < -0.5 * period:
+                return r + period
         return r
 
     @numba.njit(inline="always")
