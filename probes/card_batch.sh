@@ -3,7 +3,7 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 35 (~560 s at most, carry .whl and .base = 1604efb with probes/: the
-# periodic image by a compare instead of a division, against .base: the 3D and 2D step,
+# periodic image by a compare and 1 / h_i for equal h, against .base: the 3D and 2D step,
 # the twin on sedov-3d and sedov-2d). Part 34 (~380 s, carry .whl and .base = 1604efb with probes/: the
 # float32 screen of the pair loops' candidates against .base, the 3D and 2D step, the twin
 # on sedov-3d) ran on 2026-12-25 on an H100, and parts 31-33 (part 32's trimmed rows were
@@ -436,7 +436,8 @@ b 70 2 1e7 step2d_screen
 bb 70 2 1e7 step2d_base
 ;;
 35)
-# the periodic minimum image by a compare, not a float64 division a candidate (issue 38):
+# the periodic minimum image by a compare, not a float64 division a candidate, and the
+# density pass's 1 / h_i for a pair of equal h (issue 38):
 # the 3D step at 1e6 and 1e7 and the 2D step at 1e7 at HEAD and at .base (1604efb, with
 # probes/: carry .base) on one card, then CUDA against the CPU twin on sedov-3d and sedov-2d
 b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision $4 --out $OUT/$5.nc > $OUT/$5.log 2>&1; snap; }
