@@ -1,9 +1,11 @@
 """Whether two source trees give the same results bit for bit: each scene named runs on
 the CPU in this tree and its final state is written to (or, where the file is there,
-compared with) a .npz per scene in FOLDER. Run it once in each tree:
+compared with) a .npz per scene in FOLDER. Run it once in each tree, from that tree's
+root (`python -m` puts the working directory first on sys.path, ahead of PYTHONPATH, so
+run from another folder it would import that folder's sph/):
 
-    PYTHONPATH=BEFORE python3 -m probes.same_results FOLDER SCENE[:key=value,...] ...
-    PYTHONPATH=. python3 -m probes.same_results FOLDER SCENE[:key=value,...] ...
+    cd BEFORE && PYTHONPATH=. python3 -m probes.same_results FOLDER SCENE[:key=value,...] ...
+    cd AFTER && PYTHONPATH=. python3 -m probes.same_results FOLDER SCENE[:key=value,...] ...
 
 The second run prints, per scene, the steps of both and the fields that differ (with
 their largest |b - a|), or `identical`."""
