@@ -192,11 +192,8 @@ class Scene:
                 bad(f"transverse[{k - 1}]", mode, f"axis {k} must be one of {', '.join(TRANSVERSE)}")
             if not lo < hi:
                 bad(f"box[{k - 1}]", (lo, hi), "must be (lo, hi) with lo < hi")
-        # a periodic or walled axis's particles start in its box: the pair loops take the
-        # periodic image at most one period away, and the walls mirror from inside
-        for k, (mode, (lo, hi)) in enumerate(zip(self.boundaries, (self.domain,) + tuple(self.box))):
             inside = (self.pos[k] >= lo) & ((self.pos[k] < hi) if mode == "periodic" else (self.pos[k] <= hi))
-            if mode in ("periodic", "walls") and not np.all(inside):
+            if mode != "free" and not np.all(inside):
                 bad(f"pos[{k}]", (float(self.pos[k].min()), float(self.pos[k].max())),
                     f"a {mode} axis's particles must lie in [{lo}, {hi}{')' if mode == 'periodic' else ']'}")
         check_terms(self.terms)

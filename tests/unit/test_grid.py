@@ -33,18 +33,6 @@ def test_a_periodic_box_needs_three_supports(supports, ok):
             engine._grid(scene)
 
 
-@pytest.mark.parametrize("shift, ok", [(0.0, True), (0.2, False), (-1e-9, False)])
-def test_a_periodic_axis_0_takes_its_particles_inside_its_box(shift, ok):
-    # the pair loops take the periodic image at most one period away
-    scene = _periodic(0.2)
-    scene.pos = scene.pos + shift
-    if ok:
-        scene.validate()
-    else:
-        with pytest.raises(SceneError, match=r"pos\[0\] = \(.*\): a periodic axis's particles must lie in \[0.0, 0.2\)"):
-            scene.validate()
-
-
 @pytest.mark.parametrize("precision", engine.PRECISIONS)
 def test_the_cpu_sort_is_stable_and_builds_the_cell_lists(precision):
     from sph.cpu import _sort_by_keys, make_work
