@@ -66,11 +66,11 @@ def make_boundary(dim, modes):
     @numba.njit(inline="always")
     def axis_separation(i, j, k, s, mirror):
         """x_i - x_j along axis k: the periodic minimum image, or to j's mirror image.
-        Both particles lie in the periodic box (after_drift), so the image is at most one
-        period away: a compare, where r - period floor(r / period + 0.5) took a float64
-        division for every candidate. The two differ only where |r| rounds to half a
-        period, more than a support (a periodic axis spans several), so no pair sum
-        sees it."""
+        On a periodic axis every particle lies in its box or within a spacing of it (a
+        lattice's first row may sit on or just past an end until after_drift wraps it),
+        so |r| < 1.5 periods and a compare finds the image, with no division a candidate;
+        where |r| is half a period either image is more than a support away (a periodic
+        axis spans several), so no pair sum depends on which."""
         side = (mirror >> (2 * k)) & 3
         if side == 1:
             return s.pos[k, i] - (2.0 * s.grid_f[wall_lo + k] - s.pos[k, j])
