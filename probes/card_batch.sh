@@ -2,9 +2,10 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 35 (~560 s at most, carry .whl and .base = 1604efb with probes/: the
+# Part 35 (~560 s at most, carry .whl and .base = 1604efb with probes/: the
 # periodic image by a compare and 1 / h_i for equal h, against .base: the 3D and 2D step,
-# the twin on sedov-3d and sedov-2d). Part 34 (~380 s, carry .whl and .base = 1604efb with probes/: the
+# the twin on sedov-3d and sedov-2d) ran on 2026-12-25 on an H200; its 2D step at HEAD ran past
+# its 65 s (the first compile took 42 s). Part 34 (~380 s, carry .whl and .base = 1604efb with probes/: the
 # float32 screen of the pair loops' candidates against .base, the 3D and 2D step, the twin
 # on sedov-3d) ran on 2026-12-25 on an H100, and parts 31-33 (part 32's trimmed rows were
 # reverted after it). Part 30 ran on
@@ -444,7 +445,7 @@ b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps
 bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
 b 120 3 "1e6 1e7" float64 step3d_compare
 bb 110 3 "1e6 1e7" step3d_base
-b 65 2 1e7 float64 step2d_compare
+b 110 2 1e7 float64 step2d_compare
 bb 65 2 1e7 step2d_base
 (time timeout 130 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 (time timeout 90 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
