@@ -88,7 +88,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
     art = "artificial-stress" in terms
     corrected = "kernel-correction" in terms
     top = dim - 1
-    visc = T.monaghan_viscosity if "monaghan-viscosity" in terms else T.no_viscosity
+    viscous = "monaghan-viscosity" in terms
+    visc = T.monaghan_viscosity if viscous else T.no_viscosity
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
     images, image_kind, separation, image_vel, flip = (boundary.images, boundary.image_kind, boundary.separation,
                                                        boundary.image_vel, boundary.image_flip)
@@ -225,15 +226,28 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         if d2 >= (SUPPORT * reach) ** 2 or d2 == 0.0:
                             continue
                         r = abs(r0) if dim == 1 else math.sqrt(d2)
-                        # 1 / r, 1 / h_j (adaptive) or 1 / h_ij, and 1 / rho_j from one FP64 reciprocal
                         rz = r1 if dim == 2 else r2
                         if hydrostatic and mirror != 0:
                             rhoj, pj, cj = image_state(u, rz, s, i)
                         else:
                             rhoj, pj, cj = rho[u], p[u], c[u]
+                        # 1 / r, 1 / h_j (adaptive) or 1 / h_ij and 1 / rho_j from one FP64
+                        # reciprocal, with the viscosity's 1 / d (d = r^2 + eps h_ij^2) and
+                        # 1 / rho_ij where a term takes them
                         hr = h[u] if adaptive else hij
                         rh = r * hr
-                        inv = 1.0 / (rh * rhoj)
+                        rr = rh * rhoj
+                        if viscous or conductivity:
+                            rho_ij = 0.5 * (rhoi + rhoj)
+                            d = d2 + eps * hij * hij if viscous else 1.0
+                            rd = rho_ij * d
+                            q = 1.0 / (rr * rd)
+                            inv = rd * q
+                            inv_rho_ij = rr * d * q
+                            inv_d = rr * rho_ij * q
+                        else:
+                            inv = 1.0 / rr
+                            inv_rho_ij, inv_d = 0.0, 0.0
                         inv_rh = rhoj * inv
                         inv_r = hr * inv_rh
                         inv_rhoj = rh * inv
@@ -249,9 +263,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         vr = v0 * r0 + v1 * r1 + v2 * r2
                         if switch:  # beta scales with alpha, as Morris & Monaghan take it
                             aij = 0.5 * (ai + s.alpha[u])
-                            pij = visc(vr, d2, ci, cj, rhoi, rhoj, hij, aij, beta * aij / alpha, eps)
+                            pij = visc(vr, inv_d, inv_rho_ij, ci, cj, hij, aij, beta * aij / alpha)
                         else:
-                            pij = visc(vr, d2, ci, cj, rhoi, rhoj, hij, alpha, beta, eps)
+                            pij = visc(vr, inv_d, inv_rho_ij, ci, cj, hij, alpha, beta)
                         if adaptive and pressure_energy:
                             pe = gm2 * ei * e[u]
                             gi = pe * (1.0 - omega[i] / e[u]) * inv_pi * fi
@@ -328,7 +342,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                 mxz += wf * r0 * r2
                                 myz += wf * r1 * r2
                         if conductivity:
-                            dei += m[u] * T.price_conductivity(ei, e[u], pi, pj, rhoi, rhoj, alpha_u) * f * r
+                            dei += m[u] * T.price_conductivity(ei, e[u], pi, pj, inv_rho_ij, alpha_u) * f * r
                         if divergence:
                             divi += m[u] * f * vr
                         if diffusion:

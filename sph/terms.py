@@ -27,21 +27,18 @@ def tait(rho, rho0, c0, gamma):
 
 
 @numba.njit(inline="always")
-def monaghan_viscosity(vr, r2, ci, cj, rhoi, rhoj, h, alpha, beta, eps):
+def monaghan_viscosity(vr, inv_d, inv_rho_ij, ci, cj, h, alpha, beta):
     """Pi_ij of Monaghan (1992): non-zero only for approaching pairs (v_ij . r_ij < 0);
-    eps h^2 keeps mu finite at small separation."""
+    mu = h vr / d with d = r^2 + eps h^2, which keeps mu finite at small separation (the
+    pair loop brings 1 / d and 1 / rho_ij from the reciprocal it takes for the pair)."""
     if vr >= 0.0:
         return 0.0
-    # mu = h vr / d and the division by rho_ij from one FP64 reciprocal, q = 1 / (d rho_ij)
-    d = r2 + eps * h * h
-    rho_ij = 0.5 * (rhoi + rhoj)
-    q = 1.0 / (d * rho_ij)
-    mu = h * vr * rho_ij * q
-    return (beta * mu - alpha * 0.5 * (ci + cj)) * mu * d * q
+    mu = h * vr * inv_d
+    return (beta * mu - alpha * 0.5 * (ci + cj)) * mu * inv_rho_ij
 
 
 @numba.njit(inline="always")
-def no_viscosity(vr, r2, ci, cj, rhoi, rhoj, h, alpha, beta, eps):
+def no_viscosity(vr, inv_d, inv_rho_ij, ci, cj, h, alpha, beta):
     return 0.0
 
 
@@ -53,10 +50,10 @@ def signal_velocity(ci, cj, w):
 
 
 @numba.njit(inline="always")
-def price_conductivity(ei, ej, pi, pj, rhoi, rhoj, alpha_u):
+def price_conductivity(ei, ej, pi, pj, inv_rho_ij, alpha_u):
     """Price (2008) artificial conductivity: the pair's factor in
     de_i/dt += m_j * factor * dW/dr, that is alpha_u v_sig (e_i - e_j) / rho_ij with the
     signal speed sqrt(|p_i - p_j| / rho_ij), which vanishes where pressure is uniform
-    (a contact in equilibrium keeps its jump in e only as long as p jumps with it)."""
-    rho_ij = 0.5 * (rhoi + rhoj)
-    return alpha_u * math.sqrt(abs(pi - pj) / rho_ij) * (ei - ej) / rho_ij
+    (a contact in equilibrium keeps its jump in e only as long as p jumps with it);
+    rho_ij = (rho_i + rho_j) / 2."""
+    return alpha_u * math.sqrt(abs(pi - pj) * inv_rho_ij) * (ei - ej) * inv_rho_ij
