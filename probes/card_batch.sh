@@ -2,6 +2,9 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
+# Waiting for a card: part 38 (~600 s at most, carry .whl and .base = 4e0af87 with probes/:
+# the pair loops' reads of particle i and the box once a particle, against .base: the 3D
+# and 2D step, the twin on sedov-3d, ncu of the 3D pair passes).
 # Parts 36 (~500 s, carry .whl and .base = 0c9ecd7 with probes/: the forces pass's one
 # reciprocal a pair against .base, the 3D and 2D step, the twin on sedov-3d) and 37 (~150 s:
 # ncu of the 3D pair passes at 1e6, the twin on sedov-2d) ran on 2026-12-25 on an H100.
@@ -51,8 +54,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-7]) ;;
-  *) echo "card_batch.sh: part must be 0 to 37, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-8]) ;;
+  *) echo "card_batch.sh: part must be 0 to 38, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -476,5 +479,22 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+38)
+# the pair loops' reads of particle i and the box once a particle, not once a candidate
+# (issue 38): the 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (4e0af87,
+# with probes/: carry .base) on one card, CUDA against the CPU twin on sedov-3d, then ncu
+# of the 3D pair passes at 1e6
+b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
+bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
+b 130 3 "1e6 1e7" step3d_new
+bb 110 3 "1e6 1e7" step3d_base
+b 110 2 1e7 step2d_new
+bb 90 2 1e7 step2d_base
+(time timeout 120 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
+timeout 60 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 2 --launch-count 2 \
+  --section SpeedOfLight --section ComputeWorkloadAnalysis --section WarpStateStats --section InstructionStats \
+  python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
+  > $OUT/ncu_pairs_3d.txt 2>&1; snap
 ;;
 esac

@@ -64,21 +64,40 @@ def make_boundary(dim, modes):
         return 0
 
     @numba.njit(inline="always")
-    def axis_separation(i, j, k, s, mirror):
-        """x_i - x_j along axis k: the periodic minimum image, or to j's mirror image.
-        On a periodic axis every particle lies in its box or within a spacing of it (a
-        lattice's first row may sit on or just past an end until after_drift wraps it),
-        so |r| < 1.5 periods and a compare finds the image, with no division a candidate;
-        where |r| is half a period either image is more than a support away (a periodic
-        axis spans several), so no pair sum depends on which."""
-        side = (mirror >> (2 * k)) & 3
-        if side == 1:
-            return s.pos[k, i] - (2.0 * s.grid_f[wall_lo + k] - s.pos[k, j])
-        if side == 2:
-            return s.pos[k, i] - (2.0 * s.grid_f[wall_hi + k] - s.pos[k, j])
-        r = s.pos[k, i] - s.pos[k, j]
+    def box(k, slot, axes, s):
+        """grid_f's value for axis k from `slot` on, where axis k is one of `axes`, else 0."""
+        return s.grid_f[slot + k] if k < dim and (axes >> k) & 1 else 0.0
+
+    @numba.njit(inline="always")
+    def origin(i, s):
+        """What every separation from particle i reads of it and the box: its position,
+        and each axis's period and walls (0 where the axis has none), as one tuple
+        (x_0.., period_0.., lower wall_0.., upper wall_0..), read once a particle. A pair
+        loop's stores to the neighbour list keep the compiler from hoisting these reads
+        out of the loop itself: left inside, they were six loads a candidate in 3D."""
+        x = (s.pos[0, i], s.pos[1, i] if dim > 1 else 0.0, s.pos[2, i] if dim > 2 else 0.0)
+        return x + (box(0, 2 * dim, wrap, s), box(1, 2 * dim, wrap, s), box(2, 2 * dim, wrap, s),
+                    box(0, wall_lo, walled, s), box(1, wall_lo, walled, s), box(2, wall_lo, walled, s),
+                    box(0, wall_hi, walled, s), box(1, wall_hi, walled, s), box(2, wall_hi, walled, s))
+
+    @numba.njit(inline="always")
+    def axis_separation(o, j, k, s, mirror):
+        """x_i - x_j along axis k, from particle i's origin o: the periodic minimum
+        image, or to j's mirror image. On a periodic axis every particle lies in its box
+        or within a spacing of it (a lattice's first row may sit on or just past an end
+        until after_drift wraps it), so |r| < 1.5 periods and a compare finds the image,
+        with no division a candidate; where |r| is half a period either image is more
+        than a support away (a periodic axis spans several), so no pair sum depends on
+        which."""
+        if (walled >> k) & 1:
+            side = (mirror >> (2 * k)) & 3
+            if side == 1:
+                return o[k] - (2.0 * o[6 + k] - s.pos[k, j])
+            if side == 2:
+                return o[k] - (2.0 * o[9 + k] - s.pos[k, j])
+        r = o[k] - s.pos[k, j]
         if (wrap >> k) & 1:
-            period = s.grid_f[2 * dim + k]
+            period = o[3 + k]
             if r >= 0.5 * period:
                 return r - period
             if r < -0.5 * period:
@@ -86,11 +105,12 @@ def make_boundary(dim, modes):
         return r
 
     @numba.njit(inline="always")
-    def separation(i, j, s, mirror):
-        """x_i - x_j along each axis (as a 3-tuple; unused axes 0) to j or its image."""
-        r0 = axis_separation(i, j, 0, s, mirror)
-        r1 = axis_separation(i, j, 1, s, mirror) if dim > 1 else 0.0
-        r2 = axis_separation(i, j, 2, s, mirror) if dim > 2 else 0.0
+    def separation(o, j, s, mirror):
+        """x_i - x_j along each axis (as a 3-tuple; unused axes 0) to j or its image, from
+        particle i's origin o."""
+        r0 = axis_separation(o, j, 0, s, mirror)
+        r1 = axis_separation(o, j, 1, s, mirror) if dim > 1 else 0.0
+        r2 = axis_separation(o, j, 2, s, mirror) if dim > 2 else 0.0
         return r0, r1, r2
 
     @numba.njit(inline="always")
@@ -152,5 +172,5 @@ def make_boundary(dim, modes):
         if s.grid_f[open_end] != 0.0 and not lo <= s.pos[0, i] <= hi:
             s.kind[i] = FROZEN
 
-    return SimpleNamespace(separation=separation, image_vel=image_vel, image_flip=image_flip, images=images,
+    return SimpleNamespace(origin=origin, separation=separation, image_vel=image_vel, image_flip=image_flip, images=images,
                            image_kind=image_kind, after_drift=after_drift, mirrors=mirror_codes(dim, modes))

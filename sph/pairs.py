@@ -91,8 +91,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
     viscous = "monaghan-viscosity" in terms
     visc = T.monaghan_viscosity if viscous else T.no_viscosity
     levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
-    images, image_kind, separation, image_vel, flip = (boundary.images, boundary.image_kind, boundary.separation,
-                                                       boundary.image_vel, boundary.image_flip)
+    images, image_kind, origin, separation, image_vel, flip = (
+        boundary.images, boundary.image_kind, boundary.origin, boundary.separation, boundary.image_vel,
+        boundary.image_flip)
     listable = lists_pairs(terms)
     mirrors = boundary.mirrors
 
@@ -112,6 +113,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
         listed = 0
         seen = 0
         li = level_of(i, s)
+        xi_box = origin(i, s)
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
             for level in range(levels(s)):
@@ -123,9 +125,10 @@ def make_pairs(dim, kernel, terms, search, boundary):
                     while j < start + count:
                         u = numba.uint64(j)  # numba fixes up negative indices at every access with a signed one
                         j += lanes
-                        r0, r1, r2 = separation(i, u, s, mirror)
+                        r0, r1, r2 = separation(xi_box, u, s, mirror)
                         d2 = r0 * r0 + r1 * r1 + r2 * r2
-                        length = hi if adaptive else 0.5 * (hi + h[u])
+                        hu = h[u]  # read once: the list's store below would have it read again
+                        length = hi if adaptive else 0.5 * (hi + hu)
                         if d2 < (SUPPORT * length) ** 2:
                             if listing:
                                 listed += 1
@@ -133,7 +136,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                     s.nbr[listed, i] = u * numba.uint64(mirrors) + numba.uint64(mirror)
                             r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
                             # equal h (most scenes): the pair length is h_i, whose reciprocal is at hand
-                            x = xi if adaptive or h[u] == hi else 1.0 / length
+                            x = xi if adaptive or hu == hi else 1.0 / length
                             wij = w(r, x)
                             rs += m[u] * wij
                             if pressure_energy:
@@ -194,6 +197,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
         mxx, myy, mzz, mxy, mxz, myz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         seen = 0
         li = level_of(i, s)
+        xi_box = origin(i, s)
         # the density pass's list of i's neighbours, if it made one and they all fit
         listed = listable and lanes == 1 and s.nbr.shape[0] > 1 and s.nbr[0, i] < s.nbr.shape[0]
         for img in range(1 if listed else images(i, s)):
@@ -219,7 +223,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         j += lanes
                         if itself:
                             continue
-                        r0, r1, r2 = separation(i, u, s, mirror)
+                        r0, r1, r2 = separation(xi_box, u, s, mirror)
                         d2 = r0 * r0 + r1 * r1 + r2 * r2
                         hij = 0.5 * (hi + h[u])
                         reach = max(hi, h[u]) if adaptive else hij
