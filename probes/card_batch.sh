@@ -3,8 +3,9 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 38 (~600 s at most, carry .whl and .base = 4e0af87 with probes/:
-# the pair loops' reads of particle i and the box once a particle, against .base: the 3D
-# and 2D step, the twin on sedov-3d, ncu of the 3D pair passes).
+# the pair loops' reads of particle i and the box once a particle and the density pass's
+# list-then-sum, against .base: the 3D and 2D step, the twin on sedov-3d, ncu of the 3D
+# pair passes).
 # Parts 36 (~500 s, carry .whl and .base = 0c9ecd7 with probes/: the forces pass's one
 # reciprocal a pair against .base, the 3D and 2D step, the twin on sedov-3d) and 37 (~150 s:
 # ncu of the 3D pair passes at 1e6, the twin on sedov-2d) ran on 2026-12-25 on an H100.
@@ -481,8 +482,8 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 38)
-# the pair loops' reads of particle i and the box once a particle, not once a candidate
-# (issue 38): the 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (4e0af87,
+# the pair loops' reads of particle i and the box once a particle, not once a candidate,
+# and the density pass's list of neighbours taken before its sums over it (issue 38): the 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (4e0af87,
 # with probes/: carry .base) on one card, CUDA against the CPU twin on sedov-3d, then ncu
 # of the 3D pair passes at 1e6
 b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
