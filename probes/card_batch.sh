@@ -483,9 +483,10 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 ;;
 38)
 # the pair loops' reads of particle i and the box once a particle, not once a candidate,
-# and the density pass's list of neighbours taken before its sums over it (issue 38): the 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (4e0af87,
-# with probes/: carry .base) on one card, CUDA against the CPU twin on sedov-3d, then ncu
-# of the 3D pair passes at 1e6
+# and the density pass's list of neighbours taken before its sums over it (issue 38): the
+# 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (4e0af87, with probes/:
+# carry .base) on one card, CUDA against the CPU twin on sedov-3d, then ncu of the 3D pair
+# passes at 1e6
 b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
 bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
 b 130 3 "1e6 1e7" step3d_new
