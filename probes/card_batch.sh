@@ -3,9 +3,9 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 38 (~600 s at most, carry .whl and .base = 4e0af87 with probes/:
-# the pair loops' reads of particle i and the box once a particle and the density pass's
-# list-then-sum, against .base: the 3D and 2D step, the twin on sedov-3d, ncu of the 3D
-# pair passes).
+# the pair loops' reads of particle i and the box once a particle (HEAD) and the density
+# pass's list-then-sum (a candidate), against .base: the 3D and 2D step, the twin on
+# sedov-3d), then 37 again for ncu of the 3D pair passes.
 # Parts 36 (~500 s, carry .whl and .base = 0c9ecd7 with probes/: the forces pass's one
 # reciprocal a pair against .base, the 3D and 2D step, the twin on sedov-3d) and 37 (~150 s:
 # ncu of the 3D pair passes at 1e6, the twin on sedov-2d) ran on 2026-12-25 on an H100.
@@ -482,21 +482,22 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 38)
-# the pair loops' reads of particle i and the box once a particle, not once a candidate,
-# and the density pass's list of neighbours taken before its sums over it (issue 38): the
-# 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (4e0af87, with probes/:
-# carry .base) on one card, CUDA against the CPU twin on sedov-3d, then ncu of the 3D pair
-# passes at 1e6
+# issue 38, against .base (4e0af87, with probes/: carry .base) on one card: HEAD, whose pair
+# loops read particle i and the box once a particle, not once a candidate, and the
+# candidate /tmp/two, HEAD with reports/perf/patches/pairs_list_then_sum.py.txt as
+# sph/pairs.py (the density pass lists a particle's neighbours, then sums over the list;
+# kept out of main for the compile time it adds until a card shows what it gains): the 3D
+# step at 1e6 and 1e7 of all three, the 2D step at 1e7 of the candidate and .base, CUDA
+# against the CPU twin on sedov-3d with the candidate
+rm -rf /tmp/two && mkdir /tmp/two && cp -r sph studies reference probes /tmp/two
+cp reports/perf/patches/pairs_list_then_sum.py.txt /tmp/two/sph/pairs.py
 b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
-bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
-b 130 3 "1e6 1e7" step3d_new
-bb 110 3 "1e6 1e7" step3d_base
-b 110 2 1e7 step2d_new
-bb 90 2 1e7 step2d_base
-(time timeout 120 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
-timeout 60 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --launch-skip 2 --launch-count 2 \
-  --section SpeedOfLight --section ComputeWorkloadAnalysis --section WarpStateStats --section InstructionStats \
-  python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
-  > $OUT/ncu_pairs_3d.txt 2>&1; snap
+bin() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $3 --split-n $4 --precision float64 --out $OUT/$5.nc) > $OUT/$5.log 2>&1; snap; }
+bin /tmp/two 130 3 "1e6 1e7" step3d_two
+b 110 3 "1e6 1e7" step3d_head
+bin .base 110 3 "1e6 1e7" step3d_base
+bin /tmp/two 90 2 1e7 step2d_two
+bin .base 80 2 1e7 step2d_base
+(cd /tmp/two && time PYTHONPATH=/tmp/site:. timeout 110 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 ;;
 esac

@@ -8,13 +8,12 @@ never depends on scheduling.
 
 With fixed h and summation density a particle's neighbours in the density pass are
 those of the forces (the same pair length at the same positions), so a thread that has
-a particle to itself (lanes = 1) first lists them, in the order it visits them, in the
-particle's column of `s.nbr` (row 0 the count, then each neighbour as j * mirrors + its
-image's mirror code), then takes the density's sums over that list, and the forces pass
-reads it instead of the cells: in 3D some 80 pairs where the cells hold some 300
-candidates. The same pairs in the same order give the same sums bit for bit; a particle
-with more neighbours than the list holds (a shock's compressed shell at fixed h) visits
-the cells as before."""
+a particle to itself (lanes = 1) lists them as it goes, in the order it visits them, in
+the particle's column of `s.nbr` (row 0 the count, then each neighbour as j * mirrors +
+its image's mirror code), and the forces pass reads that list instead of the cells: in
+3D some 80 pairs where the cells hold some 300 candidates. The same pairs in the same
+order give the same sums bit for bit; a particle with more neighbours than the list
+holds (a shock's compressed shell at fixed h) visits the cells as before."""
 import math
 
 import numba
@@ -99,19 +98,18 @@ def make_pairs(dim, kernel, terms, search, boundary):
     mirrors = boundary.mirrors
 
     @numba.njit(inline="always")
-    def cell_sums(i, hi, lane, lanes, s, collect):
-        """The density pass's sums over the candidates in the cells around particle i
-        (sum_j m_j W(r_ij, l) with l the pair length (h_i + h_j) / 2 for fixed h, and
-        particle i's own trial length hi for adaptive h, where sum_j m_j dW/dh comes too,
-        0 otherwise; with pressure-energy, sum_j m_j e_j W and, adaptive h, sum_j m_j e_j
-        dW/dh too, 0 otherwise), and the count of neighbours; with `collect`, no sums:
-        the neighbours go to i's column of s.nbr, as many as it holds."""
+    def density_sums(i, hi, lane, lanes, s):
+        """sum_j m_j W(r_ij, l) over the neighbours, with l the pair length (h_i + h_j) / 2
+        for fixed h, and particle i's own trial length hi for adaptive h, where
+        sum_j m_j dW/dh comes too (0 otherwise); with pressure-energy, sum_j m_j e_j W and
+        (adaptive h) sum_j m_j e_j dW/dh too (0 otherwise)."""
         m, h, e = s.m, s.h, s.e
         rs = 0.0
         drs = 0.0
         ys = 0.0
         dys = 0.0
         xi = 1.0 / hi
+        listing = listable and lanes == 1 and s.nbr.shape[0] > 1
         listed = 0
         seen = 0
         li = level_of(i, s)
@@ -129,14 +127,13 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         j += lanes
                         r0, r1, r2 = separation(xi_box, u, s, mirror)
                         d2 = r0 * r0 + r1 * r1 + r2 * r2
-                        hu = h[u]
+                        hu = h[u]  # read once: the list's store below would have it read again
                         length = hi if adaptive else 0.5 * (hi + hu)
                         if d2 < (SUPPORT * length) ** 2:
-                            listed += 1
-                            if collect:
+                            if listing:
+                                listed += 1
                                 if listed < s.nbr.shape[0]:
                                     s.nbr[listed, i] = u * numba.uint64(mirrors) + numba.uint64(mirror)
-                                continue
                             r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
                             # equal h (most scenes): the pair length is h_i, whose reciprocal is at hand
                             x = xi if adaptive or hu == hi else 1.0 / length
@@ -149,50 +146,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                 drs += m[u] * dwdh
                                 if pressure_energy:
                                     dys += m[u] * e[u] * dwdh
-        return rs, drs, ys, dys, listed
-
-    @numba.njit(inline="always")
-    def listed_sums(i, hi, s):
-        """cell_sums' sums for fixed h over the neighbours listed in i's column of s.nbr,
-        in the order listed: the same terms in the same order, so the same sums bit for
-        bit."""
-        m, h, e = s.m, s.h, s.e
-        rs = 0.0
-        ys = 0.0
-        xi = 1.0 / hi
-        xi_box = origin(i, s)
-        mirror = 0
-        for k in range(1, numba.int64(s.nbr[0, i]) + 1):
-            entry = numba.uint64(s.nbr[numba.uint64(k), i])
-            u = entry // numba.uint64(mirrors)
-            if mirrors > 1:
-                mirror = numba.int64(entry % numba.uint64(mirrors))
-            r0, r1, r2 = separation(xi_box, u, s, mirror)
-            d2 = r0 * r0 + r1 * r1 + r2 * r2
-            hu = h[u]
-            length = 0.5 * (hi + hu)
-            r = abs(r0) if dim == 1 else math.sqrt(d2)
-            x = xi if hu == hi else 1.0 / length
-            wij = w(r, x)
-            rs += m[u] * wij
-            if pressure_energy:
-                ys += m[u] * e[u] * wij
-        return rs, 0.0, ys, 0.0
-
-    @numba.njit(inline="always")
-    def density_sums(i, hi, lane, lanes, s):
-        """cell_sums' sums for particle i from a team's lane. A thread that has i to
-        itself, where the forces can take the density pass's pairs, lists i's neighbours
-        first and then sums over the list: a warp's threads test their candidates
-        together and about a quarter of them lie in the support, so summing as it tests,
-        a warp ran the sum's arithmetic for nearly every candidate; over the list, for
-        its neighbours alone. A list that overflows is summed over the cells again."""
-        if listable and lanes == 1 and s.nbr.shape[0] > 1:
-            _, _, _, _, listed = cell_sums(i, hi, 0, 1, s, True)
+        if listing:
             s.nbr[0, i] = listed
-            if listed < s.nbr.shape[0]:
-                return listed_sums(i, hi, s)
-        rs, drs, ys, dys, _ = cell_sums(i, hi, lane, lanes, s, False)
         return rs, drs, ys, dys
 
     @numba.njit(inline="always")
