@@ -2,10 +2,13 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 38 (~600 s at most, carry .whl and .base = 4e0af87 with probes/:
+# Waiting for a card: part 38 (~600 s at most, carry .whl, .base = 4e0af87 with probes/
+# and .next, made with
+#   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
+#   git apply --directory=.next reports/perf/patches/list_then_sum.patch
 # the pair loops' reads of particle i and the box once a particle (HEAD) and the density
-# pass's list-then-sum (a candidate), against .base: the 3D and 2D step, the twin on
-# sedov-3d), then 37 again for ncu of the 3D pair passes.
+# pass's list-then-sum (.next), against .base: the 3D and 2D step, the twin on sedov-3d),
+# then 37 again for ncu of the 3D pair passes.
 # Parts 36 (~500 s, carry .whl and .base = 0c9ecd7 with probes/: the forces pass's one
 # reciprocal a pair against .base, the 3D and 2D step, the twin on sedov-3d) and 37 (~150 s:
 # ncu of the 3D pair passes at 1e6, the twin on sedov-2d) ran on 2026-12-25 on an H100.
@@ -50,8 +53,9 @@
 #   .base  the tree to compare with (part 6: the tree of the parts 3-5 runs, 03914d0, with
 #          probes/ copied in; part 0/1: main before the one-record step plan, 8c46b5b):
 #          rm -rf .base && mkdir .base && git archive REV sph studies reference | tar -x -C .base
-#   .next  the candidate, branch warp-sync (it never landed: a fresh clone lacks it, and
-#          part 2's two .next steps fail until it is remade), the same way
+#   .next  the candidate: part 38's, HEAD with reports/perf/patches/list_then_sum.patch
+#          (git apply --directory=.next); part 2's, branch warp-sync, never landed (a
+#          fresh clone lacks it, and part 2's two .next steps fail without it)
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
@@ -67,6 +71,9 @@ export PYTHONPATH=/tmp/site:.
 OUT_BACK=$OUT
 OUT=/tmp/card_batch && rm -rf $OUT && mkdir -p $OUT
 snap() { tar -czf $OUT_BACK/batch.tgz.part -C $OUT . && mv $OUT_BACK/batch.tgz.part $OUT_BACK/batch.tgz; }
+# the step table's float64 bench of 5 repeats of 10 steps in tree TREE (. for this one):
+# bench_in TREE LIMIT DIM SPLIT_N NAME
+bench_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $3 --split-n $4 --precision float64 --out $OUT/$5.nc) > $OUT/$5.log 2>&1; snap; }
 # a copy of this tree with REACH cells to a kernel support (sph/engine.py), at /tmp/reach$1
 reach_copy() {
   rm -rf /tmp/reach$1 && mkdir /tmp/reach$1 && cp -r sph studies reference /tmp/reach$1
@@ -416,12 +423,10 @@ done
 # the 2D step at 1e7 at HEAD and at .base (1604efb, the whole cube of cells, with probes/:
 # carry .base) on one card, then CUDA against the CPU twin on sedov-3d (the change was
 # reverted: git apply reports/perf/h100_2026-12-25_trim/rows_trimmed_to_the_ball.patch first)
-b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
-bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
-b 130 3 "1e6 1e7" step3d_trim
-bb 110 3 "1e6 1e7" step3d_base
-b 75 2 1e7 step2d_trim
-bb 75 2 1e7 step2d_base
+bench_in . 130 3 "1e6 1e7" step3d_trim
+bench_in .base 110 3 "1e6 1e7" step3d_base
+bench_in . 75 2 1e7 step2d_trim
+bench_in .base 75 2 1e7 step2d_base
 (time timeout 150 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 ;;
 33)
@@ -435,25 +440,21 @@ bb 75 2 1e7 step2d_base
 # at HEAD and at .base (1604efb, no screen, with probes/: carry .base) on one card, CUDA
 # against the CPU twin on sedov-3d, then the 2D step at 1e7 at both (the change was
 # reverted: git apply reports/perf/h100_2026-12-25_screen/float32_screen.patch first)
-b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
-bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
-b 130 3 "1e6 1e7" step3d_screen
-bb 110 3 "1e6 1e7" step3d_base
+bench_in . 130 3 "1e6 1e7" step3d_screen
+bench_in .base 110 3 "1e6 1e7" step3d_base
 (time timeout 140 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
-b 70 2 1e7 step2d_screen
-bb 70 2 1e7 step2d_base
+bench_in . 70 2 1e7 step2d_screen
+bench_in .base 70 2 1e7 step2d_base
 ;;
 35)
 # the periodic minimum image by a compare, not a float64 division a candidate, and the
 # density pass's 1 / h_i for a pair of equal h (issue 38):
 # the 3D step at 1e6 and 1e7 and the 2D step at 1e7 at HEAD and at .base (1604efb, with
 # probes/: carry .base) on one card, then CUDA against the CPU twin on sedov-3d and sedov-2d
-b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision $4 --out $OUT/$5.nc > $OUT/$5.log 2>&1; snap; }
-bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
-b 120 3 "1e6 1e7" float64 step3d_compare
-bb 110 3 "1e6 1e7" step3d_base
-b 110 2 1e7 float64 step2d_compare
-bb 65 2 1e7 step2d_base
+bench_in . 120 3 "1e6 1e7" step3d_compare
+bench_in .base 110 3 "1e6 1e7" step3d_base
+bench_in . 110 2 1e7 step2d_compare
+bench_in .base 65 2 1e7 step2d_base
 (time timeout 130 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 (time timeout 90 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
@@ -462,12 +463,10 @@ bb 65 2 1e7 step2d_base
 # and 1 / rho_ij (was two or three divisions more a pair with viscosity and conductivity;
 # issue 38): the 3D step at 1e6 and 1e7 and the 2D step at 1e7 against .base (0c9ecd7, with
 # probes/: carry .base) on one card, then CUDA against the CPU twin on sedov-3d
-b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision $4 --out $OUT/$5.nc > $OUT/$5.log 2>&1; snap; }
-bb() { (cd .base && PYTHONPATH=/tmp/site:. timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc) > $OUT/$4.log 2>&1; snap; }
-b 130 3 "1e6 1e7" float64 step3d_new
-bb 110 3 "1e6 1e7" step3d_base
-b 110 2 1e7 float64 step2d_new
-bb 90 2 1e7 step2d_base
+bench_in . 130 3 "1e6 1e7" step3d_new
+bench_in .base 110 3 "1e6 1e7" step3d_base
+bench_in . 110 2 1e7 step2d_new
+bench_in .base 90 2 1e7 step2d_base
 (time timeout 120 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 ;;
 37)
@@ -484,20 +483,16 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 38)
 # issue 38, against .base (4e0af87, with probes/: carry .base) on one card: HEAD, whose pair
 # loops read particle i and the box once a particle, not once a candidate, and the
-# candidate /tmp/two, HEAD with reports/perf/patches/pairs_list_then_sum.py.txt as
-# sph/pairs.py (the density pass lists a particle's neighbours, then sums over the list;
-# kept out of main for the compile time it adds until a card shows what it gains): the 3D
-# step at 1e6 and 1e7 of all three, the 2D step at 1e7 of the candidate and .base, CUDA
-# against the CPU twin on sedov-3d with the candidate
-rm -rf /tmp/two && mkdir /tmp/two && cp -r sph studies reference probes /tmp/two
-cp reports/perf/patches/pairs_list_then_sum.py.txt /tmp/two/sph/pairs.py
-b() { timeout $1 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $2 --split-n $3 --precision float64 --out $OUT/$4.nc > $OUT/$4.log 2>&1; snap; }
-bin() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $3 --split-n $4 --precision float64 --out $OUT/$5.nc) > $OUT/$5.log 2>&1; snap; }
-bin /tmp/two 130 3 "1e6 1e7" step3d_two
-b 110 3 "1e6 1e7" step3d_head
-bin .base 110 3 "1e6 1e7" step3d_base
-bin /tmp/two 90 2 1e7 step2d_two
-bin .base 80 2 1e7 step2d_base
-(cd /tmp/two && time PYTHONPATH=/tmp/site:. timeout 110 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
+# candidate .next (carry it), HEAD with reports/perf/patches/list_then_sum.patch applied
+# (the density pass lists a particle's neighbours, then sums over the list; kept out of
+# main for the compile time it adds until a card shows what it gains): the 3D step at 1e6
+# and 1e7 of all three, the 2D step at 1e7 of the candidate and .base, CUDA against the
+# CPU twin on sedov-3d with the candidate
+bench_in .next 130 3 "1e6 1e7" step3d_two
+bench_in . 110 3 "1e6 1e7" step3d_head
+bench_in .base 110 3 "1e6 1e7" step3d_base
+bench_in .next 90 2 1e7 step2d_two
+bench_in .base 80 2 1e7 step2d_base
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 110 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 ;;
 esac

@@ -135,8 +135,7 @@ def make_pairs(dim, kernel, terms, search, boundary):
                                 if listed < s.nbr.shape[0]:
                                     s.nbr[listed, i] = u * numba.uint64(mirrors) + numba.uint64(mirror)
                             r = abs(r0) if dim == 1 else math.sqrt(d2)  # equal in IEEE arithmetic
-                            # equal h (most scenes): the pair length is h_i, whose reciprocal is at hand
-                            x = xi if adaptive or hu == hi else 1.0 / length
+                            x = xi if adaptive else 1.0 / length
                             wij = w(r, x)
                             rs += m[u] * wij
                             if pressure_energy:
