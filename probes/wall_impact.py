@@ -23,6 +23,9 @@ def main(argv=None):
     ap.add_argument("--from", dest="start", type=float, default=0.0, help="first T to print")
     args = ap.parse_args(argv)
     problem, method = scenes.method_for(args.scene, {"n": args.n})
+    probes = getattr(problem, "probes", None) or {}
+    if args.probe not in probes:
+        ap.error(f"--probe {args.probe!r}: {args.scene} has " + (f"probes {sorted(probes)}" if probes else "no probes"))
     g, H, dx = problem.g, problem.H, problem.spacing(args.n)
     rgh, wall, height = problem.rho0 * g * H, problem.domain[1], problem.probes[args.probe][-1]
     scale = np.sqrt(g / H)
