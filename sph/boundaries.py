@@ -74,7 +74,7 @@ def make_boundary(dim, modes):
         and each axis's period and walls (0 where the axis has none), as one tuple
         (x_0.., period_0.., lower wall_0.., upper wall_0..), read once a particle. A pair
         loop's stores to the neighbour list keep the compiler from hoisting these reads
-        out of the loop itself: left inside, they were six loads a candidate in 3D."""
+        out of the loop itself: inside it they would be six loads a candidate in 3D."""
         x = (s.pos[0, i], s.pos[1, i] if dim > 1 else 0.0, s.pos[2, i] if dim > 2 else 0.0)
         return x + (box(0, 2 * dim, wrap, s), box(1, 2 * dim, wrap, s), box(2, 2 * dim, wrap, s),
                     box(0, wall_lo, walled, s), box(1, wall_lo, walled, s), box(2, wall_lo, walled, s),
