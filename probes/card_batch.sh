@@ -2,13 +2,13 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 38 (~600 s at most, carry .whl, .base = 4e0af87 with probes/
-# and .next, made with
-#   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
-#   git apply --directory=.next reports/perf/patches/list_then_sum.patch
-# the pair loops' reads of particle i and the box once a particle (HEAD) and the density
-# pass's list-then-sum (.next), against .base: the 3D and 2D step, the twin on sedov-3d),
-# then 37 again for ncu of the 3D pair passes.
+# Waiting for a card: part 40 (~300 s, carry .whl: the pair passes' register caps, issue 38).
+# Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
+# .base = 4e0af87 with probes/ and .next, made with
+#   rm -rf .next && mkdir .next && git archive fdf09b0 sph studies reference probes | tar -x -C .next
+#   git show fdf09b0:reports/perf/patches/list_then_sum.patch | git apply --directory=.next
+# ) ran on 2026-12-25: the pair loops' reads of particle i once a particle kept, the density
+# pass's list-then-sum dropped (docs/performance.md).
 # Parts 36 (~500 s, carry .whl and .base = 0c9ecd7 with probes/: the forces pass's one
 # reciprocal a pair against .base, the 3D and 2D step, the twin on sedov-3d) and 37 (~150 s:
 # ncu of the 3D pair passes at 1e6, the twin on sedov-2d) ran on 2026-12-25 on an H100.
@@ -53,14 +53,13 @@
 #   .base  the tree to compare with (part 6: the tree of the parts 3-5 runs, 03914d0, with
 #          probes/ copied in; part 0/1: main before the one-record step plan, 8c46b5b):
 #          rm -rf .base && mkdir .base && git archive REV sph studies reference | tar -x -C .base
-#   .next  the candidate: part 38's, HEAD with reports/perf/patches/list_then_sum.patch
-#          (git apply --directory=.next); part 2's, branch warp-sync, never landed (a
+#   .next  the candidate: parts 38 and 39's, fdf09b0 with its list_then_sum.patch (above); part 2's, branch warp-sync, never landed (a
 #          fresh clone lacks it, and part 2's two .next steps fail without it)
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-8]) ;;
-  *) echo "card_batch.sh: part must be 0 to 38, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|40) ;;
+  *) echo "card_batch.sh: part must be 0 to 40, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -74,6 +73,16 @@ snap() { tar -czf $OUT_BACK/batch.tgz.part -C $OUT . && mv $OUT_BACK/batch.tgz.p
 # the step table's float64 bench of 5 repeats of 10 steps in tree TREE (. for this one):
 # bench_in TREE LIMIT DIM SPLIT_N NAME
 bench_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $3 --split-n $4 --precision float64 --out $OUT/$5.nc) > $OUT/$5.log 2>&1; snap; }
+# one row of the step table in tree $1 (limit $2 s) at $3 particles in $4 D, as JSON in $OUT/$5.json,
+# without the seed table that bench runs first (a cold card's first compile of it took 43-75 s)
+split_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -c "import json, sys; from studies.bench.step import step_split; json.dump(step_split(int(float(sys.argv[1])), steps=10, repeats=5, warmup=1, dim=int(sys.argv[2])), sys.stdout)" $3 $4) > $OUT/$5.json 2> $OUT/$5.log; snap; }
+# a copy of this tree at /tmp/regs$1$2 whose kernel k_$1 (forces or density) is compiled
+# to at most $2 registers a thread
+regs_copy() {
+  rm -rf /tmp/regs$1$2 && mkdir /tmp/regs$1$2 && cp -r sph studies reference /tmp/regs$1$2 && rm -rf /tmp/regs$1$2/*/__pycache__
+  perl -0pi -e "s/\@cuda\.jit\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$1/" /tmp/regs$1$2/sph/cuda_loops.py
+  grep -c "max_registers=$2" /tmp/regs$1$2/sph/cuda_loops.py > $OUT/regs$1$2_patched.txt
+}
 # a copy of this tree with REACH cells to a kernel support (sph/engine.py), at /tmp/reach$1
 reach_copy() {
   rm -rf /tmp/reach$1 && mkdir /tmp/reach$1 && cp -r sph studies reference /tmp/reach$1
@@ -480,10 +489,27 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
+40)
+# the pair passes' registers (issue 38; ncu, part 37: forces 123 a thread, 23% occupancy,
+# latency bound; density 62, 41%, issue bound): the 3D step at 1e7 of HEAD and of copies
+# with k_forces capped at 96, 80 and 64 registers and k_density at 48
+split_in . 120 1e7 3 step3d_head
+for v in "forces 96" "forces 80" "forces 64" "density 48"; do
+  set -- $v; regs_copy $1 $2; split_in /tmp/regs$1$2 120 1e7 3 step3d_$1$2
+done
+;;
+39)
+# part 38 again, trimmed to what its 600 s did not reach (the cold card's compiles took it):
+# the 3D step at 1e7 of the candidate .next and of HEAD (part 38 timed .base: 48.04 ms), then
+# CUDA against the CPU twin on sedov-3d with the candidate
+split_in .next 240 1e7 3 step3d_two
+split_in . 170 1e7 3 step3d_head
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 150 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
+;;
 38)
 # issue 38, against .base (4e0af87, with probes/: carry .base) on one card: HEAD, whose pair
 # loops read particle i and the box once a particle, not once a candidate, and the
-# candidate .next (carry it), HEAD with reports/perf/patches/list_then_sum.patch applied
+# candidate .next (carry it), fdf09b0 with its reports/perf/patches/list_then_sum.patch applied
 # (the density pass lists a particle's neighbours, then sums over the list; kept out of
 # main for the compile time it adds until a card shows what it gains): the 3D step at 1e6
 # and 1e7 of all three, the 2D step at 1e7 of the candidate and .base, CUDA against the
