@@ -2,7 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 40 (~300 s, carry .whl: the pair passes' register caps, issue 38).
+# Waiting for a card: part 40 (~560 s at most, carry .whl and .base = 52213b4 with probes/: the
+# search's empty pieces and periodic wrap, the pair passes' register caps; issue 38).
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
 #   rm -rf .next && mkdir .next && git archive fdf09b0 sph studies reference probes | tar -x -C .next
@@ -490,13 +491,20 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 40)
-# the pair passes' registers (issue 38; ncu, part 37: forces 123 a thread, 23% occupancy,
-# latency bound; density 62, 41%, issue bound): the 3D step at 1e7 of HEAD and of copies
-# with k_forces capped at 96, 80 and 64 registers and k_density at 48
+# issue 38, against .base (52213b4 with probes/: carry .base) on one card: HEAD, whose search
+# finds a row's wrapped-round pieces empty before it finds the row, and wraps a periodic
+# axis by a compare (no 64-bit remainder); then the pair passes' registers (ncu, part 37:
+# forces 123 a thread, 23% occupancy, latency bound; density 62, 41%, issue bound): copies
+# of HEAD with k_forces capped at 96, 80 and 64 registers and k_density at 48; the 2D step
+# of HEAD and .base; CUDA against the CPU twin on sedov-3d
 split_in . 120 1e7 3 step3d_head
+split_in .base 100 1e7 3 step3d_base
 for v in "forces 96" "forces 80" "forces 64" "density 48"; do
-  set -- $v; regs_copy $1 $2; split_in /tmp/regs$1$2 120 1e7 3 step3d_$1$2
+  set -- $v; regs_copy $1 $2; split_in /tmp/regs$1$2 100 1e7 3 step3d_$1$2
 done
+split_in . 90 1e7 2 step2d_head
+split_in .base 80 1e7 2 step2d_base
+(time timeout 150 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
 ;;
 39)
 # part 38 again, trimmed to what its 600 s did not reach (the cold card's compiles took it):

@@ -123,7 +123,12 @@ def make_search(dim, reach, wrap, levelled=False):
             step *= side
             n = s.grid_i[k] << level
             if (wrap >> k) & 1:
-                ck = (ck + n) % n
+                # a compare, not a 64-bit remainder: ck is within r < n cells of the box,
+                # since a periodic axis has more than 2 r cells (sph.engine)
+                if ck < 0:
+                    ck += n
+                elif ck >= n:
+                    ck -= n
             elif ck < 0 or ck >= n:
                 return -1
             base += ck * (s.grid_i[dim + k] << (level * k))
@@ -144,13 +149,17 @@ def make_search(dim, reach, wrap, levelled=False):
         axis 0 (with periodic wrap: the wrapped-round cells below, those in the box, the
         wrapped-round cells above)."""
         r = reach_at(li, level)
-        base = row_base(i, o // pieces, r, level, s)
-        if base < 0:
-            return 0, 0
         n = s.grid_i[0] << level
         c = coord(s.pos[0, i], 0, level, s.grid_f, s.grid_i)
         lo, hi = c - r, c + r
         piece = o % pieces
+        # most particles' rows do not wrap round: their first and last pieces are empty,
+        # known before the row's cell is found
+        if periodic and (piece == 0 and lo >= 0 or piece == 2 and hi < n):
+            return 0, 0
+        base = row_base(i, o // pieces, r, level, s)
+        if base < 0:
+            return 0, 0
         if piece == 1 or not periodic:
             return cell_run(base + max(lo, 0), base + min(hi, n - 1), s)
         if piece == 0:
