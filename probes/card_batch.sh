@@ -3,7 +3,8 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 40 (~560 s at most, carry .whl and .base = 52213b4 with probes/: the
-# search's empty pieces and periodic wrap, the pair passes' register caps; issue 38).
+# search's empty pieces and periodic wrap, the pair passes' register caps; issue 38), then
+# part 41 (~590 s at most, carry .whl: issue 38's float32 and 1D targets at HEAD).
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
 #   rm -rf .next && mkdir .next && git archive fdf09b0 sph studies reference probes | tar -x -C .next
@@ -59,8 +60,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|40) ;;
-  *) echo "card_batch.sh: part must be 0 to 40, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[01]) ;;
+  *) echo "card_batch.sh: part must be 0 to 41, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -75,8 +76,9 @@ snap() { tar -czf $OUT_BACK/batch.tgz.part -C $OUT . && mv $OUT_BACK/batch.tgz.p
 # bench_in TREE LIMIT DIM SPLIT_N NAME
 bench_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m studies.cli bench --backend cuda --repeats 5 --steps 10 --dim $3 --split-n $4 --precision float64 --out $OUT/$5.nc) > $OUT/$5.log 2>&1; snap; }
 # one row of the step table in tree $1 (limit $2 s) at $3 particles in $4 D, as JSON in $OUT/$5.json,
-# without the seed table that bench runs first (a cold card's first compile of it took 43-75 s)
-split_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -c "import json, sys; from studies.bench.step import step_split; json.dump(step_split(int(float(sys.argv[1])), steps=10, repeats=5, warmup=1, dim=int(sys.argv[2])), sys.stdout)" $3 $4) > $OUT/$5.json 2> $OUT/$5.log; snap; }
+# without the seed table that bench runs first (a cold card's first compile of it took 43-75 s);
+# $6 the storage precision (float64 unless given)
+split_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -c "import json, sys; from studies.bench.step import step_split; json.dump(step_split(int(float(sys.argv[1])), steps=10, repeats=5, warmup=1, dim=int(sys.argv[2]), precision=sys.argv[3]), sys.stdout)" $3 $4 ${6:-float64}) > $OUT/$5.json 2> $OUT/$5.log; snap; }
 # a copy of this tree at /tmp/regs$1$2 whose kernel k_$1 (forces or density) is compiled
 # to at most $2 registers a thread
 regs_copy() {
@@ -489,6 +491,17 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+41)
+# issue 38's targets not measured since the pair passes changed, at HEAD: the 3D step at 1e7
+# in float32 storage (target 7e8 particle-steps/s), the 1D step at 1e7 (3e9) in float64 and
+# float32, the 2D step at 1e7 in float32, and the 3D cost exponent's rows at 1e5 and 3e7
+split_in . 120 1e7 3 step3d_f32 float32
+split_in . 90 1e7 1 step1d_f64
+split_in . 80 1e7 1 step1d_f32 float32
+split_in . 90 1e7 2 step2d_f32 float32
+split_in . 60 1e5 3 step3d_1e5
+split_in . 150 3e7 3 step3d_3e7
 ;;
 40)
 # issue 38, against .base (52213b4 with probes/: carry .base) on one card: HEAD, whose search
