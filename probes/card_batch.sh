@@ -508,11 +508,11 @@ split_in . 150 3e7 3 step3d_3e7
 # finds a row's wrapped-round pieces empty before it finds the row, and wraps a periodic
 # axis by a compare (no 64-bit remainder); then the pair passes' registers (ncu, part 37:
 # forces 123 a thread, 23% occupancy, latency bound; density 62, 41%, issue bound): copies
-# of HEAD with k_forces capped at 96, 80 and 64 registers and k_density at 48; the 2D step
+# of HEAD with k_forces capped at 96, 80 and 64 registers and k_density at 56 and 48; the 2D step
 # of HEAD and .base; CUDA against the CPU twin on sedov-3d
 split_in . 120 1e7 3 step3d_head
 split_in .base 100 1e7 3 step3d_base
-for v in "forces 96" "forces 80" "forces 64" "density 48"; do
+for v in "forces 96" "forces 80" "forces 64" "density 56" "density 48"; do
   set -- $v; regs_copy $1 $2; split_in /tmp/regs$1$2 100 1e7 3 step3d_$1$2
 done
 split_in . 90 1e7 2 step2d_head
