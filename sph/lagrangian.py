@@ -48,7 +48,8 @@ def make_total_lagrangian(dim, kernel, search, quadratic=False):
     if quadratic:
         return make_quadratic(kernel, search)
     _, dwdr = make_kernel(kernel, dim)
-    levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
+    levels, level_of, segments, search_from, segment = (search.levels, search.level_of, search.segments,
+                                                        search.search_from, search.segment)
 
     def make_sums(forces):
         """The pair loop over i's reference neighbours; with `forces` the accelerations,
@@ -71,8 +72,9 @@ def make_total_lagrangian(dim, kernel, search, quadratic=False):
             seen = 0
             li = level_of(i, s)
             for level in range(levels(s)):
+                at = search_from(i, li, level, s)
                 for o in range(segments(i, li, level, s)):
-                    start, count = segment(i, li, level, o, s)
+                    start, count = segment(at, level, o, s)
                     j = start + (lane - seen) % lanes
                     seen += count
                     while j < start + count:
@@ -172,7 +174,8 @@ def lame(par):
 def make_quadratic(kernel, search):
     """make_total_lagrangian's functions with the quadratic fit (2D)."""
     w, _ = make_kernel(kernel, 2)
-    levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
+    levels, level_of, segments, search_from, segment = (search.levels, search.level_of, search.segments,
+                                                        search.search_from, search.segment)
 
     def make_sums(forces):
         @numba.njit(inline="always")
@@ -189,8 +192,9 @@ def make_quadratic(kernel, search):
             seen = 0
             li = level_of(i, s)
             for level in range(levels(s)):
+                at = search_from(i, li, level, s)
                 for o in range(segments(i, li, level, s)):
-                    start, count = segment(i, li, level, o, s)
+                    start, count = segment(at, level, o, s)
                     j = start + (lane - seen) % lanes
                     seen += count
                     while j < start + count:

@@ -111,15 +111,27 @@ def make_search(dim, reach, wrap, levelled=False):
         return (2 * reach_at(li, level) + 1) ** (dim - 1) * pieces
 
     @numba.njit(inline="always")
-    def row_base(i, row, r, level, s):
+    def search_from(i, li, level, s):
+        """(reach, cell along axis 0, 1, 2) of a search from particle i (of level li) in
+        `level`, 0 past dim: what each of its runs starts from, found once (a pass that
+        stores in its loop would otherwise read i's position and the grid again at each)."""
+        c1 = coord(s.pos[1, i], 1, level, s.grid_f, s.grid_i) if dim > 1 else 0
+        c2 = coord(s.pos[2, i], 2, level, s.grid_f, s.grid_i) if dim > 2 else 0
+        # one integer type throughout, so that a row can index it by axis
+        return (numba.int64(reach_at(li, level)), numba.int64(coord(s.pos[0, i], 0, level, s.grid_f, s.grid_i)),
+                numba.int64(c1), numba.int64(c2))
+
+    @numba.njit(inline="always")
+    def row_base(at, row, level, s):
         """Linear index of the axis-0 origin of the row-th of the (2 r + 1)^(dim-1) rows of
-        cells of `level` around particle i, or -1 where the row lies outside a non-periodic
-        axis."""
+        cells of `level` around a search from `at` (search_from), or -1 where the row lies
+        outside a non-periodic axis."""
+        r = at[0]
         side = 2 * r + 1
         base = s.grid_i[offsets + level] if levelled else 0
         step = 1
         for k in range(1, dim):
-            ck = coord(s.pos[k, i], k, level, s.grid_f, s.grid_i) + (row // step) % side - r
+            ck = at[1 + k] + (row // step) % side - r
             step *= side
             n = s.grid_i[k] << level
             if (wrap >> k) & 1:
@@ -143,21 +155,20 @@ def make_search(dim, reach, wrap, levelled=False):
         return start, s.cell_start[last] + s.cell_count[last] - start
 
     @numba.njit(inline="always")
-    def segment(i, li, level, o, s):
-        """(start, count) of the o-th run of candidate slots in `level` for particle i of
-        level li: in the row of cells o // pieces, the cells within reach of i's along
+    def segment(at, level, o, s):
+        """(start, count) of the o-th run of candidate slots in `level` for a search from
+        `at` (search_from): in the row of cells o // pieces, the cells within reach along
         axis 0 (with periodic wrap: the wrapped-round cells below, those in the box, the
         wrapped-round cells above)."""
-        r = reach_at(li, level)
+        r, c = at[0], at[1]
         n = s.grid_i[0] << level
-        c = coord(s.pos[0, i], 0, level, s.grid_f, s.grid_i)
         lo, hi = c - r, c + r
         piece = o % pieces
         # most particles' rows do not wrap round: their first and last pieces are empty,
         # known before the row's cell is found
         if periodic and (piece == 0 and lo >= 0 or piece == 2 and hi < n):
             return 0, 0
-        base = row_base(i, o // pieces, r, level, s)
+        base = row_base(at, o // pieces, level, s)
         if base < 0:
             return 0, 0
         if piece == 1 or not periodic:
@@ -166,5 +177,6 @@ def make_search(dim, reach, wrap, levelled=False):
             return cell_run(base + lo + n, base + n - 1, s)
         return cell_run(base, base + hi - n, s)
 
-    return SimpleNamespace(cell_of=cell_of, levels=levels, level_of=level_of, segments=segments, segment=segment,
+    return SimpleNamespace(cell_of=cell_of, levels=levels, level_of=level_of, segments=segments,
+                           search_from=search_from, segment=segment,
                            h_cap=h_cap)

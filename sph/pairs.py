@@ -90,7 +90,8 @@ def make_pairs(dim, kernel, terms, search, boundary):
     top = dim - 1
     viscous = "monaghan-viscosity" in terms
     visc = T.monaghan_viscosity if viscous else T.no_viscosity
-    levels, level_of, segments, segment = search.levels, search.level_of, search.segments, search.segment
+    levels, level_of, segments, search_from, segment = (search.levels, search.level_of, search.segments,
+                                                        search.search_from, search.segment)
     images, image_kind, origin, separation, image_vel, flip = (
         boundary.images, boundary.image_kind, boundary.origin, boundary.separation, boundary.image_vel,
         boundary.image_flip)
@@ -117,8 +118,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
         for img in range(images(i, s)):
             mirror = image_kind(i, s, img)
             for level in range(levels(s)):
+                at = search_from(i, li, level, s)
                 for o in range(segments(i, li, level, s)):
-                    start, count = segment(i, li, level, o, s)
+                    start, count = segment(at, level, o, s)
                     j = start + (lane - seen) % lanes
                     seen += count
                     # not range(): with a run-time step it keeps a signed trip count beside j
@@ -206,7 +208,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
                     if listed:
                         start, count = 1, numba.int64(s.nbr[0, i])
                     else:
-                        start, count = segment(i, li, level, o, s)
+                        # found again at each run: kept across the loop, it would hold
+                        # registers in every forces pass, listed or not
+                        start, count = segment(search_from(i, li, level, s), level, o, s)
                     j = start + (lane - seen) % lanes
                     seen += count
                     # not range(): with a run-time step it keeps a signed trip count beside j

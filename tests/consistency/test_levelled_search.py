@@ -31,8 +31,8 @@ def _scene(pos, h, modes):
 def _visits(dim, modes):
     search = make_search(dim, engine.REACH if dim == 1 else engine.REACH_ND,
                          wrap_mask(tuple(BOUNDARY_MODES[m] for m in modes)), levelled=True)
-    cell_of, levels, level_of, segments, segment = (search.cell_of, search.levels, search.level_of,
-                                                    search.segments, search.segment)
+    cell_of, levels, level_of, segments, search_from, segment = (search.cell_of, search.levels, search.level_of,
+                                                                 search.segments, search.search_from, search.segment)
 
     @numba.njit
     def visits(s, w):
@@ -48,8 +48,9 @@ def _visits(dim, modes):
             li = level_of(i, s)
             level[i] = li
             for lv in range(levels(s)):
+                at = search_from(i, li, lv, s)
                 for o in range(segments(i, li, lv, s)):
-                    start, count = segment(i, li, lv, o, s)
+                    start, count = segment(at, lv, o, s)
                     for j in range(start, start + count):
                         seen[i, j] += 1
         return seen, level
