@@ -3,7 +3,8 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 40 (~560 s at most, carry .whl and .base = 52213b4 with probes/: the
-# search's empty pieces and periodic wrap, the pair passes' register caps; issue 38), then
+# search's empty pieces, periodic wrap and cell found once, the pair passes' register caps;
+# issue 38), then
 # part 41 (~590 s at most, carry .whl: issue 38's float32 and 1D targets at HEAD).
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
@@ -505,8 +506,8 @@ split_in . 150 3e7 3 step3d_3e7
 ;;
 40)
 # issue 38, against .base (52213b4 with probes/: carry .base) on one card: HEAD, whose search
-# finds a row's wrapped-round pieces empty before it finds the row, and wraps a periodic
-# axis by a compare (no 64-bit remainder); then the pair passes' registers (ncu, part 37:
+# finds a row's wrapped-round pieces empty before it finds the row, wraps a periodic axis
+# by a compare (no 64-bit remainder) and finds the particle's cell once a level; then the pair passes' registers (ncu, part 37:
 # forces 123 a thread, 23% occupancy, latency bound; density 62, 41%, issue bound): copies
 # of HEAD with k_forces capped at 96, 80 and 64 registers and k_density at 56 and 48; the 2D step
 # of HEAD and .base; CUDA against the CPU twin on sedov-3d
