@@ -80,16 +80,18 @@ bench_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m studies.cli 
 # without the seed table that bench runs first (a cold card's first compile of it took 43-75 s);
 # $6 the storage precision (float64 unless given)
 split_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -c "import json, sys; from studies.bench.step import step_split; json.dump(step_split(int(float(sys.argv[1])), steps=10, repeats=5, warmup=1, dim=int(sys.argv[2]), precision=sys.argv[3]), sys.stdout)" $3 $4 ${6:-float64}) > $OUT/$5.json 2> $OUT/$5.log; snap; }
+# a fresh copy of this tree's sources at $1, without its compiled caches
+copy_tree() { rm -rf $1 && mkdir $1 && cp -r sph studies reference $1 && rm -rf $1/*/__pycache__; }
 # a copy of this tree at /tmp/regs$1$2 whose kernel k_$1 (forces or density) is compiled
 # to at most $2 registers a thread
 regs_copy() {
-  rm -rf /tmp/regs$1$2 && mkdir /tmp/regs$1$2 && cp -r sph studies reference /tmp/regs$1$2 && rm -rf /tmp/regs$1$2/*/__pycache__
+  copy_tree /tmp/regs$1$2
   perl -0pi -e "s/\@cuda\.jit\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$1/" /tmp/regs$1$2/sph/cuda_loops.py
   grep -c "max_registers=$2" /tmp/regs$1$2/sph/cuda_loops.py > $OUT/regs$1$2_patched.txt
 }
 # a copy of this tree with REACH cells to a kernel support (sph/engine.py), at /tmp/reach$1
 reach_copy() {
-  rm -rf /tmp/reach$1 && mkdir /tmp/reach$1 && cp -r sph studies reference /tmp/reach$1
+  copy_tree /tmp/reach$1
   sed -i -E "s/^REACH = [0-9]+$/REACH = $1/" /tmp/reach$1/sph/engine.py
   grep -c "^REACH = $1$" /tmp/reach$1/sph/engine.py > $OUT/reach$1_patched.txt
 }

@@ -208,8 +208,9 @@ def make_pairs(dim, kernel, terms, search, boundary):
                     if listed:
                         start, count = 1, numba.int64(s.nbr[0, i])
                     else:
-                        # found again at each run: kept across the loop, it would hold
-                        # registers in every forces pass, listed or not
+                        # found again at each run: kept across the loop it holds registers in
+                        # every forces pass, listed or not (ptxas, sm_90: 126 where 123, and
+                        # capped at 80, 136 bytes of spill stores where 72)
                         start, count = segment(search_from(i, li, level, s), level, o, s)
                     j = start + (lane - seen) % lanes
                     seen += count
