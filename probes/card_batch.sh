@@ -89,6 +89,16 @@ regs_copy() {
   perl -0pi -e "s/\@cuda\.jit\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$1/" /tmp/regs$1$2/sph/cuda_loops.py
   grep -c "max_registers=$2" /tmp/regs$1$2/sph/cuda_loops.py > $OUT/regs$1$2_patched.txt
 }
+# a copy of this tree at $1 whose pair kernels are capped: caps_copy DIR "forces 80" "density 56"
+caps_copy() {
+  local dir=$1; shift; copy_tree $dir
+  for v in "$@"; do set -- $v
+    perl -0pi -e "s/\@cuda\.jit\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$1/" $dir/sph/cuda_loops.py
+  done
+  grep -c "max_registers=" $dir/sph/cuda_loops.py > $OUT/$(basename $dir)_patched.txt
+}
+# a named scene's step by phase in tree $1 (probes/scene_split): scene_in TREE LIMIT SCENE N NAME
+scene_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m probes.scene_split $3 $4) > $OUT/$5.json 2> $OUT/$5.log; snap; }
 # a copy of this tree with REACH cells to a kernel support (sph/engine.py), at /tmp/reach$1
 reach_copy() {
   copy_tree /tmp/reach$1
@@ -494,6 +504,22 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+42)
+# issue 38: both pair kernels capped (forces at 80 registers, density at 56: part 40's best
+# of each alone) in one copy of HEAD: the 3D step at 1e7; then whether the caps serve the
+# scenes whose kernels hold more (ptxas: a liquid's forces 132 registers and 208 bytes of
+# spill at 80, a solid's 164 and 360): hydrostatic-3d at n = 100 and taylor-bar-3d at n = 70
+# (about 1e6 particles each) capped and not; the 2D step at 1e7 capped and not
+caps_copy /tmp/caps "forces 80" "density 56"
+cp -r probes /tmp/caps/
+split_in /tmp/caps 110 1e7 3 step3d_caps
+scene_in . 90 hydrostatic-3d 100 hydro3d_head
+scene_in /tmp/caps 90 hydrostatic-3d 100 hydro3d_caps
+split_in /tmp/caps 80 1e7 2 step2d_caps
+split_in . 80 1e7 2 step2d_head
+scene_in . 80 taylor-bar-3d 70 taylor3d_head
+scene_in /tmp/caps 80 taylor-bar-3d 70 taylor3d_caps
 ;;
 41)
 # issue 38's targets not measured since the pair passes changed, at HEAD: the 3D step at 1e7
