@@ -2,10 +2,9 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 40 (~560 s at most, carry .whl and .base = 52213b4 with probes/: the
-# search's empty pieces, periodic wrap and cell found once, the pair passes' register caps;
-# issue 38), then
-# part 41 (~590 s at most, carry .whl: issue 38's float32 and 1D targets at HEAD).
+# Waiting for a card: part 42 (~560 s at most, carry .whl: both register caps in one build,
+# and on a liquid's and a solid's kernels; issue 38). Parts 40 (carry .whl and .base =
+# 52213b4 with probes/) and 41 ran on 2026-12-25 on an H200.
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
 #   rm -rf .next && mkdir .next && git archive fdf09b0 sph studies reference probes | tar -x -C .next
