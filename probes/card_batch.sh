@@ -3,7 +3,8 @@
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 42 (~560 s at most, carry .whl: both register caps in one build,
-# and on a liquid's and a solid's kernels; issue 38). Parts 40 (carry .whl and .base =
+# and on a liquid's and a solid's kernels; issue 38), then part 43 (~250 s, carry .whl: ncu
+# of the capped pair passes' divergence). Parts 40 (carry .whl and .base =
 # 52213b4 with probes/) and 41 ran on 2026-12-25 on an H200.
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
@@ -504,6 +505,18 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
+43)
+# the divergence of the capped pair passes at 1e6 in 3D (issue 38): the threads a warp
+# instruction runs on average (of 32), the branches' uniformity, the instruction mix, in a
+# copy of HEAD with part 42's caps
+caps_copy /tmp/caps "forces 80" "density 56"
+(cd /tmp/caps && PYTHONPATH=/tmp/site:. timeout 240 ncu --clock-control none --kernel-name regex:'k_forces|k_density' \
+  --launch-skip 2 --launch-count 2 --section InstructionStats --section SourceCounters --section WarpStateStats \
+  --section LaunchStats --section Occupancy \
+  --metrics smsp__thread_inst_executed_per_inst_executed.ratio,smsp__sass_average_branch_targets_threads_uniform.pct,smsp__inst_executed.sum,smsp__thread_inst_executed.sum \
+  python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))") \
+  > $OUT/ncu_simt_3d.txt 2>&1; snap
+;;
 42)
 # issue 38: both pair kernels capped (forces at 80 registers, density at 56: part 40's best
 # of each alone) in one copy of HEAD: the 3D step at 1e7; then whether the caps serve the
@@ -519,6 +532,7 @@ split_in /tmp/caps 80 1e7 2 step2d_caps
 split_in . 80 1e7 2 step2d_head
 scene_in . 80 taylor-bar-3d 70 taylor3d_head
 scene_in /tmp/caps 80 taylor-bar-3d 70 taylor3d_caps
+split_in . 100 1e5 3 step3d_1e5
 ;;
 41)
 # issue 38's targets not measured since the pair passes changed, at HEAD: the 3D step at 1e7
