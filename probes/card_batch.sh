@@ -519,13 +519,14 @@ caps_copy /tmp/caps "forces 80" "density 56"
 ;;
 42)
 # issue 38: both pair kernels capped (forces at 80 registers, density at 56: part 40's best
-# of each alone) in one copy of HEAD: the 3D step at 1e7; then whether the caps serve the
+# of each alone) in one copy of HEAD: the 3D step at 1e7, and HEAD's on the same card; then whether the caps serve the
 # scenes whose kernels hold more (ptxas: a liquid's forces 132 registers and 208 bytes of
 # spill at 80, a solid's 164 and 360): hydrostatic-3d at n = 100 and taylor-bar-3d at n = 70
 # (about 1e6 particles each) capped and not; the 2D step at 1e7 capped and not
 caps_copy /tmp/caps "forces 80" "density 56"
 cp -r probes /tmp/caps/
 split_in /tmp/caps 110 1e7 3 step3d_caps
+split_in . 100 1e7 3 step3d_head
 scene_in . 90 hydrostatic-3d 100 hydro3d_head
 scene_in /tmp/caps 90 hydrostatic-3d 100 hydro3d_caps
 split_in /tmp/caps 80 1e7 2 step2d_caps
