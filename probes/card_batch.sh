@@ -4,7 +4,10 @@
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 42 (~560 s at most, carry .whl: both register caps in one build,
 # and on a liquid's and a solid's kernels; issue 38), then part 43 (~250 s, carry .whl: ncu
-# of the capped pair passes' divergence). Parts 40 (carry .whl and .base =
+# of the capped pair passes' divergence), then part 44 (~590 s, carry .whl and .base = a5a8613
+# with probes/: the 1D sort in place; made with
+#   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
+# ). Parts 40 (carry .whl and .base =
 # 52213b4 with probes/) and 41 ran on 2026-12-25 on an H200.
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
@@ -504,6 +507,19 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+44)
+# the 1D sort in place, skipped where the keys come out in order (issue 38): the 1D step
+# at 1e7 and 1e6 of HEAD against .base (a5a8613 with probes/: carry .base), then the 3D step
+# at 1e6 of both (unchanged but for one value read a sort kernel), then CUDA against the
+# CPU twin on sod-seed
+split_in . 100 1e7 1 step1d_head
+split_in .base 90 1e7 1 step1d_base
+split_in . 60 1e6 1 step1d_1e6_head
+split_in .base 60 1e6 1 step1d_1e6_base
+split_in . 90 1e6 3 step3d_1e6_head
+split_in .base 90 1e6 3 step3d_1e6_base
+(time timeout 100 python3 -m probes.gpu_check $OUT/twin_seed --seed-only) > $OUT/twin_seed.log 2>&1; snap
 ;;
 43)
 # the divergence of the capped pair passes at 1e6 in 3D (issue 38): the threads a warp

@@ -20,8 +20,8 @@ from numba import config, cuda  # noqa: E402
 from sph import cuda_loops  # noqa: E402
 from sph.cuda_loops import GRID_MARKS, Work  # noqa: E402
 from sph.cuda_reduce import TEAM, _reduce_dt  # noqa: E402
-from sph.cuda_sort import (SCAN_THREADS, SCAN_TILE, THREADS, TILED_SCAN_MIN, _count, _gather,  # noqa: E402
-                           _order_cells, _scan, _scatter, _tile_scan, _tile_sums, _zero)
+from sph.cuda_sort import (SCAN_THREADS, SCAN_TILE, THREADS, TILED_SCAN_MIN, _count, _disorder,  # noqa: E402
+                           _gather, _order_cells, _put_back, _scan, _scatter, _tile_scan, _tile_sums, _zero)
 from sph.state import DT_MIN, PERMUTED, record  # noqa: E402
 from sph.step import make_step_plan  # noqa: E402
 
@@ -97,6 +97,11 @@ class CudaBackend:
     def __init__(self, bodies, n, stamped=False):
         self.n = n
         self.continuity = bodies["continuity"]
+        # in 1D the keys come out in order nearly every step, and the sort is then the
+        # identity: the step launched per phase checks them, sorts in place (a second copy
+        # where it permutes) and skips the rest; in 2D/3D some particle changes cell every
+        # step, and the gather's spare swaps with the state
+        self.in_place = bodies["dim"] == 1
         self.stamped = stamped
         key = "cuda-stamped" if stamped else "cuda"
         if key not in bodies:  # compiled once per scene specification, reused by later runs
@@ -119,6 +124,9 @@ class CudaBackend:
         self.rec = record({k: cuda.to_device(v) for k, v in host.items()})
         self.spare = self.rec._replace(**{k: cuda.device_array_like(getattr(self.rec, k)) for k in PERMUTED})
         self.order = cuda.device_array(self.n, dtype=np.int64)
+        # the last step whose keys came out of order; where they are not checked, +inf:
+        # every step permutes
+        self.moved = cuda.to_device(np.array([-1.0 if self.in_place else math.inf]))
         self.cursor = cuda.device_array_like(self.rec.cell_start)
         ncell = self.rec.cell_start.size
         self.tiled = ncell >= TILED_SCAN_MIN
@@ -164,11 +172,16 @@ class CudaBackend:
             else:
                 _scan[1, SCAN_THREADS](s.cell_count, s.cell_start, self.cursor, ctl)
             hook("scan")
-            _scatter[b, THREADS](s.keys, self.cursor, self.order, ctl)
-            _order_cells[_blocks(ncell), THREADS](self.order, s.cell_start, s.cell_count, ctl)
+            if self.in_place:
+                _disorder[b, THREADS](s.keys, self.moved, ctl)
+            _scatter[b, THREADS](s.keys, self.cursor, self.order, self.moved, ctl)
+            _order_cells[_blocks(ncell), THREADS](self.order, s.cell_start, s.cell_count, self.moved, ctl)
             hook("scatter")
-            _gather[b, THREADS](self.order, ctl, bare(s), bare(self.spare))
-            self.rec, self.spare = self.spare, self.rec
+            _gather[b, THREADS](self.order, self.moved, ctl, bare(s), bare(self.spare))
+            if self.in_place:
+                _put_back[b, THREADS](self.moved, ctl, bare(self.spare), bare(s))
+            else:
+                self.rec, self.spare = self.spare, self.rec
             hook("gather")
 
         forces = launch("k_forces", b, "forces")

@@ -10,7 +10,7 @@ sort by cell on any schedule, the CPU's (sph.cpu) bit for bit."""
 import numpy as np
 from numba import config, cuda
 
-from sph.state import DONE, make_move
+from sph.state import DONE, STEPS, make_move
 
 THREADS = 128
 SCAN_THREADS = 64 if config.ENABLE_CUDASIM else 1024  # each simulated thread costs ~0.1 ms
@@ -119,10 +119,27 @@ def _tile_scan(cell_count, offsets, cell_start, cursor, ctl):
         cursor[i] = start
 
 
+@cuda.jit(device=True)
+def _permuting(moved, ctl):
+    """Whether this step's sort permutes: moved[0] holds the last step (ctl[STEPS]) whose
+    keys came out of order (+inf: every step's, where the keys are not checked). A value
+    left from an earlier sort of the same step only repeats a permutation."""
+    return ctl[DONE] == 0.0 and moved[0] >= ctl[STEPS]
+
+
 @cuda.jit
-def _scatter(keys, cursor, order, ctl):
+def _disorder(keys, moved, ctl):
+    """moved[0] = this step where some key is above the next: the stable sort is then
+    not the identity."""
     i = cuda.grid(1)
-    if i < keys.size and ctl[DONE] == 0.0:
+    if i + 1 < keys.size and ctl[DONE] == 0.0 and keys[i] > keys[i + 1]:
+        moved[0] = ctl[STEPS]
+
+
+@cuda.jit
+def _scatter(keys, cursor, order, moved, ctl):
+    i = cuda.grid(1)
+    if i < keys.size and _permuting(moved, ctl):
         order[cuda.atomic.add(cursor, keys[i], 1)] = i
 
 
@@ -141,18 +158,27 @@ def _order_cell(order, cell_start, cell_count, cell):
 
 
 @cuda.jit
-def _order_cells(order, cell_start, cell_count, ctl):
+def _order_cells(order, cell_start, cell_count, moved, ctl):
     cell = cuda.grid(1)
-    if cell < cell_count.size and ctl[DONE] == 0.0:
+    if cell < cell_count.size and _permuting(moved, ctl):
         _order_cell(order, cell_start, cell_count, cell)
 
 
 @cuda.jit
-def _gather(order, ctl, s, spare):
+def _gather(order, moved, ctl, s, spare):
     """Permute every carried field into its spare in one launch."""
     k = cuda.grid(1)
-    if k < order.size and ctl[DONE] == 0.0:
+    if k < order.size and _permuting(moved, ctl):
         move(k, order[k], s, spare)
+
+
+@cuda.jit
+def _put_back(moved, ctl, spare, s):
+    """The permuted fields from the spare back into the state: the sort in place, for a
+    step plan that does not swap the two."""
+    k = cuda.grid(1)
+    if k < s.pid.size and _permuting(moved, ctl):
+        move(k, k, spare, s)
 
 
 @cuda.jit(device=True)

@@ -24,8 +24,10 @@ pytestmark = pytest.mark.skipif(config.ENABLE_CUDASIM, reason="compile_ptx is a 
 SHARED = {
     cuda_sort: {
         "_count": ("keys", "cell_count", "ctl"), "_zero": ("cell_count", "ctl"),
-        "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl"),
-        "_order_cells": ("keys", "cell_start", "cell_count", "ctl"), "_gather": ("keys", "ctl", "state", "state"),
+        "_scan": ("cell_count", "cell_start", "cell_start", "ctl"), "_scatter": ("keys", "cell_start", "keys", "ctl", "ctl"),
+        "_order_cells": ("keys", "cell_start", "cell_count", "ctl", "ctl"),
+        "_gather": ("keys", "ctl", "ctl", "state", "state"), "_disorder": ("keys", "ctl", "ctl"),
+        "_put_back": ("ctl", "ctl", "state", "state"),
         "_tile_sums": ("cell_count", "cell_start", "ctl"),
         "_tile_scan": ("cell_count", "cell_start", "cell_start", "cell_start", "ctl")},
     cuda_reduce: {"_reduce_dt": ("dt_i", "kind", "ctl")},
