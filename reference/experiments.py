@@ -33,10 +33,17 @@ MEASURED = "Buchner 2002, experiment (Marrone's time axis)"
 EXPERIMENTS = ("Koshizuka & Oka 1996", "Martin & Moyce 1952 (a = 1.125 in)", "Martin & Moyce 1952 (a = 2.25 in)")
 
 
+# De Courcy et al.'s incompressible delta-SPH run of the same tank at H/400 (numerical),
+# its four wall sensors (6, 30, 60 and 160 mm up) by the scene's probe at each height
+DE_COURCY = "De Courcy 2024 incompressible delta-SPH, H/400"
+DE_COURCY_SENSORS = {"D1": "P1", "D2": "P2", "D3": "P3", "P1": "P4"}
+
+
 def wall_pressure():
     """{probe: {label: (T, p / (rho g H))}}: Buchner's experiment (P1 as PySPH digitised
-    it, sorted by time; P1 and P2 on the common time axis of Marrone et al.) and Marrone
-    et al.'s delta-SPH runs at H / dx = 40, 80, 320 (numerical)."""
+    it, sorted by time; P1 and P2 on the common time axis of Marrone et al.), Marrone
+    et al.'s delta-SPH runs at H / dx = 40, 80, 320, and De Courcy et al.'s at H / dx =
+    400 at P1's height and three lower ones, D1-D3 (numerical)."""
     buchner = _table("dambreak2d_buchner2002_pressure_pysph.csv")
     order = np.argsort(buchner["T"], kind="stable")
     marrone = _table("dambreak2d_marrone2011_deltasph_pressure_trixi.csv")
@@ -46,6 +53,11 @@ def wall_pressure():
         out[probe][MEASURED] = (rows["T"], rows["p_exp_interp"])
         for k in (40, 80, 320):
             out[probe][f"Marrone 2011 delta-SPH, H/dx = {k}"] = (rows["T"], rows[f"p_h{k}"])
+    decourcy = _table("dambreak2d_decourcy2024_pressure_trixi.csv")
+    for probe, sensor in DE_COURCY_SENSORS.items():
+        rows = decourcy[decourcy["probe"] == sensor]
+        order = np.argsort(rows["T"], kind="stable")
+        out.setdefault(probe, {})[DE_COURCY] = (rows["T"][order], rows["p_over_rhogH"][order])
     return out
 
 

@@ -78,6 +78,26 @@ def pressure(sol, probe):
     return sol["time"].values * np.sqrt(g / H), sol[f"p_{probe}"].values / (rho0 * g * H)
 
 
+# the wall pressure against De Courcy et al.'s run: from after the first impact's
+# acoustic ringing (a weakly compressible run's lasts to T ~ 3 at H/dx = 40) to the
+# run's end, the run-up's slowly changing pressure
+SETTLED = (3.0, 4.5)
+
+
+def settled_errors(sol):
+    """{probe: (the run's mean p / (rho g H) over SETTLED, De Courcy et al.'s, the
+    relative difference)} at each probe their run has; both means of the series
+    interpolated on one uniform grid of T."""
+    grid = np.linspace(*SETTLED, 301)
+    out = {}
+    for probe, series in experiments.wall_pressure().items():
+        if experiments.DE_COURCY in series and f"p_{probe}" in sol:
+            run = float(np.mean(np.interp(grid, *pressure(sol, probe))))
+            ref = float(np.mean(np.interp(grid, *series[experiments.DE_COURCY])))
+            out[probe] = (run, ref, abs(run - ref) / ref)
+    return out
+
+
 def first_peak(T, p):
     """(T, value) of the largest pressure over FIRST_IMPACT."""
     keep = (T >= FIRST_IMPACT[0]) & (T <= FIRST_IMPACT[1])
@@ -105,11 +125,18 @@ def summary(sol, problem):
     elif spheric.covers(problem):
         lines += spheric.summary_lines(sol, problem)
     elif "p_P1" in sol:
+        measured = experiments.wall_pressure()
         for probe in problem.probes:
+            if experiments.MEASURED not in measured.get(probe, {}):
+                continue
             e = peak_errors(sol, probe)
             lines.append(f"{probe} first impact: T = {e['run'][0]:.3f}, p / (rho g H) = {e['run'][1]:.3f}; Buchner "
                          f"T = {e['measured'][0]:.3f}, {e['measured'][1]:.3f} (time {e['time_error']:.1%}, "
                          f"peak {e['value_error']:.1%} off)")
+        for probe, (run, ref, rel) in settled_errors(sol).items():
+            lines.append(f"{probe} ({problem.probes[probe][-1] * 1e3:.0f} mm up) mean over T = {SETTLED[0]:g}-"
+                         f"{SETTLED[1]:g}: p / (rho g H) = {run:.3f}; De Courcy et al.'s H/400 run {ref:.3f} "
+                         f"({rel:.1%} off)")
     else:
         for label, (worst, mean) in front_errors(sol).items():
             lines.append(f"surge front against {label}: largest {worst:.1%}, mean {mean:.1%} off")
@@ -133,8 +160,12 @@ def figure(solutions, problem, path):
     probes = list(problem.probes) if not problem.at_rest and problem.probes else []
     gauges = list(problem.gauges) if not problem.at_rest and not probes else []
     panels = max(1, len(probes)) + len(gauges)
-    fig, axes = plt.subplots(1, panels, figsize=(6.4 * panels, 4.4), squeeze=False)
-    axes = axes[0]
+    across = min(panels, 3)
+    down = -(-panels // across)
+    fig, axes = plt.subplots(down, across, figsize=(6.4 * across, 4.4 * down), squeeze=False)
+    for ax in axes.ravel()[panels:]:
+        ax.set_visible(False)
+    axes = axes.ravel()[:panels]
     # a run keeps its colour in every panel, clear of the reference series' first four
     colour = {label: f"C{4 + k % 6}" for k, label in enumerate(solutions)}
     if problem.at_rest:
@@ -155,13 +186,17 @@ def figure(solutions, problem, path):
                     ax.plot(T, p, "k.", ms=3, label=label)
                 elif label.startswith("Buchner"):
                     ax.plot(T, p, "k-", lw=1, label=label)
+                elif label == experiments.DE_COURCY:
+                    ax.plot(T, p, "k-.", lw=1.3, label=label)
                 else:
                     ax.plot(T, p, "--", lw=0.8, alpha=0.6, label=label)
             for label, sol in solutions.items():
                 ax.plot(*pressure(sol, probe), lw=1.4, color=colour[label], label=label)
-            # the measured range and a little more: a coarse run's impact spikes reach far past it
-            ax.set(xlabel="T = t sqrt(g / H)", ylabel="p / (rho g H)", title=f"{problem.name}: {probe} (clipped)",
-                   xlim=(0.0, problem.t_end * np.sqrt(problem.g / problem.H)), ylim=(-0.5, 1.5))
+            # the references' range and a little more: a coarse run's impact spikes reach far past it
+            top = max(1.5, 1.1 * max(float(np.max(p)) for _, p in measured[probe].values()))
+            ax.set(xlabel="T = t sqrt(g / H)", ylabel="p / (rho g H)",
+                   title=f"{problem.name}: {probe}, {problem.probes[probe][-1] * 1e3:.0f} mm up (clipped)",
+                   xlim=(0.0, problem.t_end * np.sqrt(problem.g / problem.H)), ylim=(-0.5, top))
     else:
         ax = axes[0]
         for label, (T, Z) in experiments.surge_front().items():

@@ -61,7 +61,7 @@ def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print, keep_
 
 METRICS = ("n_particles", "steps", "wall_s", "mass_drift", "escaped", "p_max", "p_median", "p_noise",
            "drift_max", "drift_max_deep", "front_ko", "front_ko_mean", "front_mps", "front_mm_mean",
-           "peak_T", "peak_p", "peak_T_error", "peak_p_error", "h2_rms", "h4_rms", "in_obstacle")
+           "peak_T", "peak_p", "peak_T_error", "peak_p_error", "settled_error", "h2_rms", "h4_rms", "in_obstacle")
 
 
 def summarize(solutions):
@@ -83,7 +83,8 @@ def summarize(solutions):
         elif "p_P1" in sol:
             e = report.peak_errors(sol, "P1")
             row.update(peak_T=e["run"][0], peak_p=e["run"][1], peak_T_error=e["time_error"],
-                       peak_p_error=e["value_error"])
+                       peak_p_error=e["value_error"],
+                       settled_error=max((rel for _, _, rel in report.settled_errors(sol).values()), default=np.nan))
         else:
             errors = report.front_errors(sol)
             ko = errors["Koshizuka & Oka 1996"]
@@ -114,7 +115,8 @@ def markdown(table):
                       f"{r['peak_T_error']:.1%} from Kleefsman; past the box's outer layer {r['in_obstacle']:.0f}")
         elif np.isfinite(r["peak_T"]):
             result = (f"P1 first peak T = {r['peak_T']:.3f}, p/(rho g H) = {r['peak_p']:.3f}: "
-                      f"time {r['peak_T_error']:.1%}, peak {r['peak_p_error']:.1%} from Buchner")
+                      f"time {r['peak_T_error']:.1%}, peak {r['peak_p_error']:.1%} from Buchner; wall pressure's "
+                      f"mean over T = 3-4.5 at most {r['settled_error']:.1%} off De Courcy's H/400 at four heights")
         else:
             result = (f"front vs K&O experiment: largest {r['front_ko']:.1%}, mean {r['front_ko_mean']:.1%}; "
                       f"vs Martin & Moyce mean {r['front_mm_mean']:.1%}; vs K&O's MPS largest {r['front_mps']:.1%}")

@@ -125,6 +125,31 @@ def test_the_box_face_holds_at_least_the_water_standing_against_it(dam_on_a_box)
     assert np.all(p[later] >= problem.rho0 * problem.g * (h[later] - 0.01))
 
 
+def _settled(n):
+    problem, method = scenes.method_for("dam-break-2d-buchner", {"n": n})
+    sol = run_liquid(problem, method, backend="cpu", frames=400)[0]
+    assert sol.attrs["escaped"] == 0 and sol.attrs["mass_drift"] == 0.0
+    return {probe: rel for probe, (_, _, rel) in report.settled_errors(sol).items()}
+
+
+def test_buchners_wall_pressure_low_on_the_wall_follows_de_courcys_run_at_h_over_20():
+    """Buchner's tank at H/20 (n = 40, 800 particles, seconds): the wall pressure 6, 30 and
+    60 mm up, averaged over T = 3-4.5, against De Courcy et al.'s incompressible
+    delta-SPH at H/400. Measured 9.4%, 7.8% and 19.4% (4.0%, 1.7%, 0.8% at H/80); at P1's
+    160 mm this spacing still rings with the impact (test below, at H/40)."""
+    rel = _settled(40)
+    assert rel["D1"] < 0.15 and rel["D2"] < 0.15 and rel["D3"] < 0.25, rel
+
+
+@pytest.mark.slow
+def test_buchners_wall_pressure_at_four_heights_follows_de_courcys_run_at_h_over_40():
+    """At H/40 (n = 80, 3,200 particles, ~40 s on 2 cores) all four heights, P1's among
+    them, within 10% of De Courcy et al.'s H/400 run over T = 3-4.5 (measured 6.5%, 2.7%,
+    1.4% and 4.8%), where Buchner's experiment reads P1 twice as high."""
+    rel = _settled(80)
+    assert max(rel.values()) < 0.10, rel
+
+
 @pytest.mark.slow
 def test_spheric_test2_at_n29_against_kleefsman():
     """SPHERIC test 2 at n = 29 (9,048 particles, ~4 min on 2 cores): the reservoir's
