@@ -3,6 +3,7 @@ source, geometry, units and time scale). In 2D, in the dimensionless forms the p
 use: the surge front Z / L against T = t sqrt(2 g / L) (L the column's width), and the
 wall pressure p / (rho g H) against T = t sqrt(g / H) (H the water height). In 3D,
 SPHERIC test 2 (Kleefsman et al. 2005) in its own units: seconds, pascals, metres."""
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +40,7 @@ DE_COURCY = "De Courcy 2024 incompressible delta-SPH, H/400"
 DE_COURCY_SENSORS = {"D1": "P1", "D2": "P2", "D3": "P3", "P1": "P4"}
 
 
+@lru_cache(maxsize=1)  # read by each probe's comparison: the files once a process
 def wall_pressure():
     """{probe: {label: (T, p / (rho g H))}}: Buchner's experiment (P1 as PySPH digitised
     it, sorted by time; P1 and P2 on the common time axis of Marrone et al.), Marrone
