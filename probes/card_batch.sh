@@ -64,8 +64,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|4[01]) ;;
-  *) echo "card_batch.sh: part must be 0 to 41, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[0-4]) ;;
+  *) echo "card_batch.sh: part must be 0 to 44, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
