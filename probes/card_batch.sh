@@ -509,17 +509,17 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 44)
-# the 1D sort in place, skipped where the keys come out in order (issue 38): the 1D step
-# at 1e7 and 1e6 of HEAD against .base (a5a8613 with probes/: carry .base), then the 3D step
-# at 1e6 of both (unchanged but for one value read a sort kernel), then CUDA against the
-# CPU twin on sod-seed
+# the 1D sort in place, skipped where the keys come out in order (issue 38): first CUDA
+# against the CPU twin on sod-seed (the change is landed and has not run on a card), then
+# the 1D step at 1e7 and 1e6 of HEAD against .base (a5a8613 with probes/: carry .base),
+# then the 3D step at 1e6 of both (unchanged but for one value read a sort kernel)
+(time timeout 100 python3 -m probes.gpu_check $OUT/twin_seed --seed-only) > $OUT/twin_seed.log 2>&1; snap
 split_in . 100 1e7 1 step1d_head
 split_in .base 90 1e7 1 step1d_base
 split_in . 60 1e6 1 step1d_1e6_head
 split_in .base 60 1e6 1 step1d_1e6_base
 split_in . 90 1e6 3 step3d_1e6_head
 split_in .base 90 1e6 3 step3d_1e6_base
-(time timeout 100 python3 -m probes.gpu_check $OUT/twin_seed --seed-only) > $OUT/twin_seed.log 2>&1; snap
 ;;
 43)
 # the divergence of the capped pair passes at 1e6 in 3D (issue 38): the threads a warp
