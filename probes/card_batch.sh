@@ -64,8 +64,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|4[0-4]) ;;
-  *) echo "card_batch.sh: part must be 0 to 44, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[0-5]) ;;
+  *) echo "card_batch.sh: part must be 0 to 45, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -507,6 +507,18 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+45)
+# what part 42's caps do to the rest before they land, and where the 1D sort in place pays
+# (part 44: 1.17x at 1e7, 0.82x at 1e6, where the step is the host's launches): CUDA
+# against the CPU twin on sedov-3d and hydrostatic-3d with both caps; the 1D step at 1e7
+# capped; the 1D step at 2e6, 3e6 and 5e6 of HEAD and .base (a5a8613 with probes/: carry .base)
+caps_copy /tmp/caps "forces 80" "density 56"
+cp -r probes /tmp/caps/
+(cd /tmp/caps && time PYTHONPATH=/tmp/site:. timeout 120 python3 -m probes.gpu_check $OUT/twin_sedov-3d --seed-only --scenes-only --scene=sedov-3d) > $OUT/twin_sedov-3d.log 2>&1; snap
+(cd /tmp/caps && time PYTHONPATH=/tmp/site:. timeout 120 python3 -m probes.gpu_check $OUT/twin_hydro-3d --seed-only --scenes-only --scene=hydrostatic-3d) > $OUT/twin_hydro-3d.log 2>&1; snap
+split_in /tmp/caps 90 1e7 1 step1d_caps
+for n in 2e6 3e6 5e6; do split_in . 60 $n 1 step1d_${n}_head; split_in .base 60 $n 1 step1d_${n}_base; done
 ;;
 44)
 # the 1D sort in place, skipped where the keys come out in order (issue 38): first CUDA
