@@ -2,12 +2,11 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 42 (~560 s at most, carry .whl: both register caps in one build,
-# and on a liquid's and a solid's kernels; issue 38), then part 43 (~250 s, carry .whl: ncu
-# of the capped pair passes' divergence), then part 44 (~590 s, carry .whl and .base = a5a8613
-# with probes/: the 1D sort in place; made with
+# Nothing waits for a card. Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
+# with probes/, made with
 #   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
-# ). Parts 40 (carry .whl and .base =
+# ) ran on 2026-12-25: the register caps (landed since: the copies' caps replace them), the
+# capped passes' ncu, the 1D sort in place. Parts 40 (carry .whl and .base =
 # 52213b4 with probes/) and 41 ran on 2026-12-25 on an H200.
 # Parts 38 (H100: its cold card's compiles took most of it), 37 (H100) and 39 (H200, with
 # .base = 4e0af87 with probes/ and .next, made with
@@ -89,14 +88,14 @@ copy_tree() { rm -rf $1 && mkdir $1 && cp -r sph studies reference $1 && rm -rf 
 # to at most $2 registers a thread
 regs_copy() {
   copy_tree /tmp/regs$1$2
-  perl -0pi -e "s/\@cuda\.jit\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$1/" /tmp/regs$1$2/sph/cuda_loops.py
+  perl -0pi -e "s/\@cuda\.jit(\(\*\*\w+\))?\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$2/" /tmp/regs$1$2/sph/cuda_loops.py
   grep -c "max_registers=$2" /tmp/regs$1$2/sph/cuda_loops.py > $OUT/regs$1$2_patched.txt
 }
 # a copy of this tree at $1 whose pair kernels are capped: caps_copy DIR "forces 80" "density 56"
 caps_copy() {
   local dir=$1; shift; copy_tree $dir
   for v in "$@"; do set -- $v
-    perl -0pi -e "s/\@cuda\.jit\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$1/" $dir/sph/cuda_loops.py
+    perl -0pi -e "s/\@cuda\.jit(\(\*\*\w+\))?\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$2/" $dir/sph/cuda_loops.py
   done
   grep -c "max_registers=" $dir/sph/cuda_loops.py > $OUT/$(basename $dir)_patched.txt
 }

@@ -36,6 +36,10 @@ ONE_BLOCK_MAX = 4096
 # (H100); block 0 alone advances and sorts, 16 particles a thread at this size
 GRID_LOOP_MAX = 16384
 SMALL_SCENE_LOOP = "grid"
+# the 1D sort in place (below) from this many particles: under it the host's launches,
+# not the card, bound the step, and the sort's two launches more cost more than the copies
+# they save (docs/performance.md, card parts 44-45)
+IN_PLACE_MIN = 8_000_000
 
 
 def resources(kernel):
@@ -101,7 +105,7 @@ class CudaBackend:
         # identity: the step launched per phase checks them, sorts in place (a second copy
         # where it permutes) and skips the rest; in 2D/3D some particle changes cell every
         # step, and the gather's spare swaps with the state
-        self.in_place = bodies["dim"] == 1
+        self.in_place = bodies["dim"] == 1 and n >= IN_PLACE_MIN
         self.stamped = stamped
         key = "cuda-stamped" if stamped else "cuda"
         if key not in bodies:  # compiled once per scene specification, reused by later runs

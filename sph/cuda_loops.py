@@ -27,6 +27,11 @@ from sph.step import ended, make_step_plan
 Work = namedtuple("Work", ("order", "cursor", "spare", "stamps", "buf", "bar"))
 # its registers must allow a full block (the simulator's jit takes no launch bounds)
 ONE_BLOCK_JIT = {} if config.ENABLE_CUDASIM else {"launch_bounds": (SCAN_THREADS,)}
+# the pair passes, one thread a particle, are bound by latency at the occupancy their
+# registers allow: capped, they run more warps an SM for a few spilled registers, and
+# every 2D/3D scene measured but the solid's gains by it (docs/performance.md, card part 42)
+FORCES_JIT = {} if config.ENABLE_CUDASIM else {"max_registers": 80}
+DENSITY_JIT = {} if config.ENABLE_CUDASIM else {"max_registers": 56}
 device = cuda.jit(device=True)
 case_view = make_case_view(device)
 
@@ -93,13 +98,13 @@ def build(bodies, stamped=False):
         if i < s.keys.size and s.ctl[DONE] == 0.0:
             s.keys[i] = cell_of(i, s)
 
-    @cuda.jit
+    @cuda.jit(**DENSITY_JIT)
     def k_density(s):
         i = cuda.grid(1)
         if i < s.m.size:
             density(i, i + 1, s)
 
-    @cuda.jit
+    @cuda.jit(**FORCES_JIT)
     def k_forces(s):
         i = cuda.grid(1)
         if i < s.m.size:

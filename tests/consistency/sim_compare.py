@@ -129,6 +129,9 @@ def compare(name):
                        "cuda-fallback": "grid"}.get(key, "phases")
             if key == "cuda-fallback":
                 be.k_grid_loop = _NoCooperativeLaunch()
+            # the 1D sort in place, which the card takes from IN_PLACE_MIN particles up; the
+            # swap of 2D/3D is the same in 1D
+            be.in_place = bodies["dim"] == 1
         be.load(host)
         if key == "cuda-tiled":  # the tiled scan of large grids, on this small one
             be.tiled = True
