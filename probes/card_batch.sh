@@ -2,7 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Nothing waits for a card. Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
+# Waiting for a card: part 46 (~150 s: the host cost of a launch on the records, the landed
+# caps' 3D step). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
 # with probes/, made with
 #   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
 # ) ran on 2026-12-25: the register caps (landed since: the copies' caps replace them), the
@@ -63,8 +64,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|4[0-5]) ;;
-  *) echo "card_batch.sh: part must be 0 to 45, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[0-6]) ;;
+  *) echo "card_batch.sh: part must be 0 to 46, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -506,6 +507,12 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+46)
+# what a launch on the state records costs the host (probes/launch_cost: numba-cuda's
+# launch against the arguments flattened once), then the landed caps' 3D step at 1e7
+timeout 120 python3 -m probes.launch_cost 1e5 > $OUT/launch_cost.json 2> $OUT/launch_cost.log; snap
+split_in . 100 1e7 3 step3d_head
 ;;
 45)
 # what part 42's caps do to the rest before they land, and where the 1D sort in place pays
