@@ -2,8 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 46 (~150 s: the host cost of a launch on the records, the landed
-# caps' 3D step). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
+# Waiting for a card: part 46 (~200 s: the host cost of a launch on the records, the landed
+# caps' 3D step in float64 and float32). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
 # with probes/, made with
 #   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
 # ) ran on 2026-12-25: the register caps (landed since: the copies' caps replace them), the
@@ -510,9 +510,11 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 ;;
 46)
 # what a launch on the state records costs the host (probes/launch_cost: numba-cuda's
-# launch against the arguments flattened once), then the landed caps' 3D step at 1e7
+# launch against the arguments flattened once), then the landed caps' 3D step at 1e7 in
+# float64 and float32 storage (the issue's 4e8 and 7e8)
 timeout 120 python3 -m probes.launch_cost 1e5 > $OUT/launch_cost.json 2> $OUT/launch_cost.log; snap
 split_in . 100 1e7 3 step3d_head
+split_in . 100 1e7 3 step3d_f32 float32
 ;;
 45)
 # what part 42's caps do to the rest before they land, and where the 1D sort in place pays
