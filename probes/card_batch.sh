@@ -2,8 +2,12 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 46 (~200 s: the host cost of a launch on the records, the landed
-# caps' 3D step in float64 and float32). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
+# Waiting for a card: part 46 (~590 s at most, carry .whl and .next: the host cost of a launch
+# on the records, the flattened-launch candidate, the landed caps' 3D step in float64 and
+# float32; .next made with
+#   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
+#   git apply --directory=.next reports/perf/patches/flat_launch.patch
+# ). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
 # with probes/, made with
 #   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
 # ) ran on 2026-12-25: the register caps (landed since: the copies' caps replace them), the
@@ -509,10 +513,20 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 46)
-# what a launch on the state records costs the host (probes/launch_cost: numba-cuda's
-# launch against the arguments flattened once), then the landed caps' 3D step at 1e7 in
-# float64 and float32 storage (the issue's 4e8 and 7e8)
+# the host's cost of a launch on the state records (issue 38; part 44: ~0.12 ms each at 1e6
+# in 1D, which bounds the per-phase step below ~5e6): probes/launch_cost at HEAD, then the
+# candidate .next (carry it: HEAD with reports/perf/patches/flat_launch.patch, each launch's
+# parameters flattened once) against the CPU twin on sod-seed (its per-phase path: 570 ms
+# at HEAD on an H100, part 44), the 1D step at 1e6 and the 3D step at 1e5 of both, CUDA
+# against the twin on sedov-2d with .next (the gather's swap); then the landed caps' 3D
+# step at 1e7 in float64 and float32 storage (the issue's 4e8 and 7e8)
 timeout 120 python3 -m probes.launch_cost 1e5 > $OUT/launch_cost.json 2> $OUT/launch_cost.log; snap
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 120 python3 -m probes.gpu_check $OUT/twin_seed_next --seed-only) > $OUT/twin_seed_next.log 2>&1; snap
+split_in .next 60 1e6 1 step1d_1e6_next
+split_in . 60 1e6 1 step1d_1e6_head
+split_in .next 60 1e5 3 step3d_1e5_next
+split_in . 60 1e5 3 step3d_1e5_head
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d_next --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d_next.log 2>&1; snap
 split_in . 100 1e7 3 step3d_head
 split_in . 100 1e7 3 step3d_f32 float32
 ;;
