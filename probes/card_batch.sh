@@ -2,8 +2,8 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 46 (~590 s at most, carry .whl and .next: the host cost of a launch
-# on the records, the flattened-launch candidate, the landed caps' 3D step in float64 and
+# Waiting for a card: part 46 (~590 s at most, carry .whl and .next: the caps on Noh 3D with
+# adaptive h, the host cost of a launch on the records, the flattened-launch candidate, the landed caps' 3D step in float64 and
 # float32; .next made with
 #   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
 #   git apply --directory=.next reports/perf/patches/flat_launch.patch
@@ -103,6 +103,12 @@ caps_copy() {
     perl -0pi -e "s/\@cuda\.jit(\(\*\*\w+\))?\n(    def k_$1\(s\))/\@cuda.jit(max_registers=$2)\n\$2/" $dir/sph/cuda_loops.py
   done
   grep -c "max_registers=" $dir/sph/cuda_loops.py > $OUT/$(basename $dir)_patched.txt
+}
+# a copy of this tree at $1 with the pair kernels' register caps taken off
+nocaps_copy() {
+  copy_tree $1
+  sed -i -E 's/@cuda\.jit\(\*\*(FORCES|DENSITY)_JIT\)/@cuda.jit/' $1/sph/cuda_loops.py
+  grep -cE '[*][*](FORCES|DENSITY)_JIT[)]' $1/sph/cuda_loops.py > $OUT/$(basename $1)_patched.txt
 }
 # a named scene's step by phase in tree $1 (probes/scene_split): scene_in TREE LIMIT SCENE N NAME
 scene_in() { (cd $1 && PYTHONPATH=/tmp/site:. timeout $2 python3 -m probes.scene_split $3 $4) > $OUT/$5.json 2> $OUT/$5.log; snap; }
@@ -513,6 +519,9 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
 ;;
 46)
+# first what the landed caps do to a scene with adaptive h, whose kernels hold the most
+# registers (ptxas: noh-3d-adaptive's density 108 and 428 bytes of spill at 56, its forces
+# 144 and 256 at 80): noh-3d-adaptive at n = 100 (1e6) capped (HEAD) and not; then
 # the host's cost of a launch on the state records (issue 38; part 44: ~0.12 ms each at 1e6
 # in 1D, which bounds the per-phase step below ~5e6): probes/launch_cost at HEAD, then the
 # candidate .next (carry it: HEAD with reports/perf/patches/flat_launch.patch, each launch's
@@ -520,6 +529,10 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 # at HEAD on an H100, part 44), the 1D step at 1e6 and the 3D step at 1e5 of both, CUDA
 # against the twin on sedov-2d with .next (the gather's swap); then the landed caps' 3D
 # step at 1e7 in float64 and float32 storage (the issue's 4e8 and 7e8)
+nocaps_copy /tmp/nocaps
+cp -r probes /tmp/nocaps/
+scene_in . 100 noh-3d-adaptive 100 noh3d_caps
+scene_in /tmp/nocaps 100 noh-3d-adaptive 100 noh3d_nocaps
 timeout 120 python3 -m probes.launch_cost 1e5 > $OUT/launch_cost.json 2> $OUT/launch_cost.log; snap
 (cd .next && time PYTHONPATH=/tmp/site:. timeout 120 python3 -m probes.gpu_check $OUT/twin_seed_next --seed-only) > $OUT/twin_seed_next.log 2>&1; snap
 split_in .next 60 1e6 1 step1d_1e6_next
