@@ -68,8 +68,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|4[0-6]) ;;
-  *) echo "card_batch.sh: part must be 0 to 46, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[0-7]) ;;
+  *) echo "card_batch.sh: part must be 0 to 47, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -517,6 +517,15 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+47)
+# part 46's steps that ran past their limits on an H200 whose host took 1 ms a launch (the
+# first compiles with it): CUDA against the CPU twin on sod-seed with .next (carry it: the
+# flattened launches), the 3D step at 1e5 of .next and HEAD, the landed caps' 3D step at 1e7
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 300 python3 -m probes.gpu_check $OUT/twin_seed_next --seed-only) > $OUT/twin_seed_next.log 2>&1; snap
+split_in .next 90 1e5 3 step3d_1e5_next
+split_in . 90 1e5 3 step3d_1e5_head
+split_in . 100 1e7 3 step3d_head
 ;;
 46)
 # first what the landed caps do to a scene with adaptive h, whose kernels hold the most
