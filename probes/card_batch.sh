@@ -2,11 +2,13 @@
 # Card batches, each part one call of under 600 s, each step under its own timeout so a
 # short lease still brings back the first ones; run from the repo root; each packs what it
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
-# Waiting for a card: part 46 (~590 s at most, carry .whl and .next: the caps on Noh 3D with
-# adaptive h, the host cost of a launch on the records, the flattened-launch candidate, the landed caps' 3D step in float64 and
-# float32; .next made with
+# Waiting for a card: part 47 (~490 s at most, carry .whl and .next: CUDA against the CPU
+# twin on sod-seed with the flattened launches, the 3D step at 1e5 of both trees, the capped
+# 3D step at 1e7; .next made with
 #   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
 #   git apply --directory=.next reports/perf/patches/flat_launch.patch
+# ). Part 46 (the same carry) ran on 2026-12-25 on an H200 whose host took ~0.5 ms a
+# record launch: its twin and 3D steps ran past their limits (part 47 retries them).
 # ). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
 # with probes/, made with
 #   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
