@@ -9,7 +9,7 @@
 #   git apply --directory=.next reports/perf/patches/flat_launch.patch
 # ). Part 46 (the same carry) ran on 2026-12-25 on an H200 whose host took ~0.5 ms a
 # record launch: its twin and 3D steps ran past their limits (part 47 retries them).
-# ). Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
+# Parts 42-44 (H100) and 45 (H200, carry .whl and .base = a5a8613
 # with probes/, made with
 #   rm -rf .base && mkdir .base && git archive a5a8613 sph studies reference probes | tar -x -C .base
 # ) ran on 2026-12-25: the register caps (landed since: the copies' caps replace them), the
