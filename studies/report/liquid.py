@@ -181,17 +181,18 @@ def figure(solutions, problem, path):
     elif probes:
         measured = experiments.wall_pressure()
         for ax, probe in zip(axes, probes):
+            # the references over the runs: a coarse run's impact spikes would hide them
             for label, (T, p) in measured[probe].items():
                 if label == "Buchner 2002":
-                    ax.plot(T, p, "k.", ms=3, label=label)
+                    ax.plot(T, p, "k.", ms=3, label=label, zorder=3)
                 elif label.startswith("Buchner"):
-                    ax.plot(T, p, "k-", lw=1, label=label)
+                    ax.plot(T, p, "k-", lw=1, label=label, zorder=3)
                 elif label == experiments.DE_COURCY:
-                    ax.plot(T, p, "k-.", lw=1.3, label=label)
+                    ax.plot(T, p, "k-.", lw=1.3, label=label, zorder=3)
                 else:
-                    ax.plot(T, p, "--", lw=0.8, alpha=0.6, label=label)
+                    ax.plot(T, p, "--", lw=0.8, alpha=0.8, label=label, zorder=3)
             for label, sol in solutions.items():
-                ax.plot(*pressure(sol, probe), lw=1.4, color=colour[label], label=label)
+                ax.plot(*pressure(sol, probe), lw=1.1, color=colour[label], label=label, zorder=2)
             # the references' range and a little more: a coarse run's impact spikes reach far past it
             top = max(1.5, 1.1 * max(float(np.max(p)) for _, p in measured[probe].values()))
             ax.set(xlabel="T = t sqrt(g / H)", ylabel="p / (rho g H)",
