@@ -78,33 +78,77 @@ def noh_plateau(solution, problem):
     return float(np.mean(solution["rho"].values[inside]))
 
 
-def blast_front(solution, problem):
-    """(shock radius, peak density) of a radial blast from its particles or its radial
-    mesh: the density averaged in shells one lattice spacing (or one cell) wide, its peak, and the radius outside the peak
-    where the shell average falls to halfway between the peak and the ambient density
-    (linear between shells). A smoothed shock is spread over a few h either side of the
-    true front; its half-height point sits on it."""
-    r, fields = problem.profile(solution)
+def shells(solution, problem):
+    """A radial blast's density averaged in shells one lattice spacing (or one cell)
+    wide: (the shells' centres, their means, the width), empty shells left out."""
+    r, fields = problem.profile(solution, cut=False)
     rho0 = problem.blast["rho0"]
     if "m" in solution:  # particles: shells one lattice spacing wide
         width = float(np.mean(solution["m"].values / rho0)) ** (1.0 / problem.dim)
-    else:  # a radial mesh: its own shells
+    else:  # a mesh: shells one cell wide
         width = float(solution.attrs["dx"])
-    edges = np.arange(0.0, float(r.max()) + width, width)
-    index = np.digitize(r, edges) - 1
-    count = np.bincount(index, minlength=edges.size)
-    mean = np.bincount(index, weights=fields["rho"], minlength=edges.size) / np.maximum(count, 1)
-    centres = edges + 0.5 * width
+    index = (r / width).astype(int)
+    count = np.bincount(index)
+    mean = np.bincount(index, weights=fields["rho"]) / np.maximum(count, 1)
     filled = count > 0
-    centres, mean = centres[filled], mean[filled]
-    peak = int(np.argmax(mean))
-    half = 0.5 * (mean[peak] + rho0)
-    outside = np.nonzero(mean[peak:] < half)[0]
+    return (np.arange(count.size) + 0.5)[filled] * width, mean[filled], width
+
+
+def half_height(centres, means, rho0):
+    """(radius, peak) of a blast's shell means: the radius outside the peak where they
+    fall to halfway between the peak and the ambient rho0 (linear between shells)."""
+    peak = int(np.argmax(means))
+    half = 0.5 * (means[peak] + rho0)
+    outside = np.nonzero(means[peak:] < half)[0]
     if not outside.size:
         raise ValueError("blast_front: the density never falls to half its peak outside it")
     k = peak + int(outside[0])
-    frac = (mean[k - 1] - half) / (mean[k - 1] - mean[k])
-    return float(centres[k - 1] + frac * (centres[k] - centres[k - 1])), float(mean[peak])
+    frac = (means[k - 1] - half) / (means[k - 1] - means[k])
+    return float(centres[k - 1] + frac * (centres[k] - centres[k - 1])), float(means[peak])
+
+
+def blast_front(solution, problem):
+    """(shock radius, peak density) of a radial blast from its particles or its radial
+    mesh: the half-height point of its shell means (`half_height`). It needs no model of
+    the profile, but reads a smoothed front outside the true one: behind Sedov's shock the
+    density falls steeply, so smoothing lowers the peak more than the foot, and the
+    half-height of a lower peak lies further out (the similarity solution smoothed by a
+    Gaussian of one cell reads +1.05% at 1/128, two cells +2.8%; docs/results.md).
+    `fitted_front` takes that smoothing out."""
+    centres, means, _ = shells(solution, problem)
+    return half_height(centres, means, problem.blast["rho0"])
+
+
+FIT_WINDOW = (0.7, 1.3)  # the shells fitted, as fractions of the half-height radius
+
+
+def fitted_front(centres, means, width, problem, t):
+    """(shock radius, spread) of a Sedov blast's shell means (shells `width` wide): the
+    similarity profile, stretched to a front at `radius` and smoothed by a Gaussian of
+    standard deviation `spread`, fitted by least squares to the shells within FIT_WINDOW of the half-height
+    radius. Smoothing moves the fitted radius by < 0.05% where it moves the half-height
+    point by percents (tests/unit/test_fitted_front.py); what it cannot take out is a
+    front whose shape is not the similarity solution's."""
+    from scipy.ndimage import gaussian_filter1d
+    from scipy.optimize import least_squares
+    from reference import sedov
+    b = problem.blast
+    exact = sedov.shock_radius(t, b["energy"], b["rho0"], problem.gamma, nu=problem.dim)
+    guess, _ = half_height(centres, means, b["rho0"])
+    fit = (centres > FIT_WINDOW[0] * guess) & (centres < FIT_WINDOW[1] * guess)
+    # the similarity density on a fine grid of r / exact; the Gaussian is planar, which its
+    # widths (a few shells at a radius of tens) allow
+    step = 1e-4
+    lam = np.arange(0.0, 2.0, step)
+    profile = sedov.sample(lam * exact, t, b["energy"], b["rho0"], b["p0"], problem.gamma, nu=problem.dim)["rho"]
+
+    def misfit(q):
+        radius, spread = q
+        smooth = gaussian_filter1d(profile, spread / radius / step, mode="nearest")
+        return np.interp(centres[fit] / radius, lam, smooth) - means[fit]
+
+    q = least_squares(misfit, [guess, width], bounds=([0.5 * guess, 1e-3 * width], [1.5 * guess, 0.2 * guess])).x
+    return float(q[0]), float(q[1])
 
 
 def exact_front(problem, t):
@@ -124,8 +168,12 @@ def radial_summary(solution, problem):
     values, or a shear flow's mode amplitude; None for other problems."""
     if problem.kind == "sedov" and problem.dim > 1:
         exact = exact_front(problem, solution.attrs["t"])
-        front, peak = blast_front(solution, problem)
-        return f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%), peak rho {peak:.4g}"
+        centres, means, width = shells(solution, problem)
+        front, peak = half_height(centres, means, problem.blast["rho0"])
+        fitted, spread = fitted_front(centres, means, width, problem, solution.attrs["t"])
+        return (f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%; fitted "
+                f"{fitted:.4g}, {100 * (fitted / exact - 1):+.2f}%, spread over {spread / width:.2f} shells), "
+                f"peak rho {peak:.4g}")
     if problem.kind == "kelvin-helmholtz":
         return f"mode amplitude {problem.mode_amplitude(solution):.4e} (seeded {problem.layers['amplitude']:g})"
     if problem.kind == "implosion":

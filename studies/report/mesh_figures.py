@@ -24,6 +24,11 @@ def _where(rec):
     return _card_name(rec.attrs.get("device", "card")) if rec.attrs["backend"] == "cuda" else "CPU"
 
 
+def _error(rec, front):
+    """A record's front against the exact one, in percent."""
+    return f"{100 * (rec.attrs[front] / rec.attrs['exact_front'] - 1):+.2f}%"
+
+
 def vortex_order(records, path):
     runs = _runs(records, "isentropic-vortex")
     n = np.array([k for k, _ in runs], dtype=float)
@@ -51,7 +56,7 @@ def sedov_profiles(records, path):
         b = problem.blast
         for n, rec in _runs(records, name):
             ax.plot(rec["shell_r"].values, rec["shell_rho"].values, lw=1.0,
-                    label=f"{n}^{problem.dim} ({_where(rec)}), front {100 * (rec.attrs['front'] / rec.attrs['exact_front'] - 1):+.2f}%")
+                    label=f"{n}^{problem.dim} ({_where(rec)}), front {_error(rec, 'front')} (fitted {_error(rec, 'front_fit')})")
         r = np.linspace(0.0, problem.window[1], 600)
         exact = sedov.sample(r, problem.t_end, b["energy"], b["rho0"], b["p0"], problem.gamma, nu=problem.dim)
         ax.plot(r, exact["rho"], "k--", lw=1.0, label="similarity solution")

@@ -30,17 +30,6 @@ PLANS = {
 }
 
 
-def shell_profile(sol, problem):
-    """A radial problem's density averaged in shells one cell wide: (radii, means)."""
-    r, fields = problem.profile(sol, cut=False)
-    width = float(sol.attrs["dx"])
-    index = (r / width).astype(int)
-    count = np.bincount(index)
-    mean = np.bincount(index, weights=fields["rho"]) / np.maximum(count, 1)
-    filled = count > 0
-    return (np.arange(count.size) + 0.5)[filled] * width, mean[filled]
-
-
 def record(sol, problem, backend):
     """A case's record: what the summary and the figures read of its Solution."""
     attrs = {"problem": problem.name, "cells": int(round(sol.sizes["x"] ** (1.0 / problem.dim))),
@@ -52,9 +41,11 @@ def record(sol, problem, backend):
     if problem.has_exact:
         attrs["l1_rho"] = norms.errors(sol, problem)["L1"]["rho"]
     if problem.kind == "sedov":
-        attrs["front"], attrs["peak_rho"] = norms.blast_front(sol, problem)
+        radius, mean, width = norms.shells(sol, problem)
+        attrs["front"], attrs["peak_rho"] = norms.half_height(radius, mean, problem.blast["rho0"])
+        attrs["front_fit"], spread = norms.fitted_front(radius, mean, width, problem, sol.attrs["t"])
+        attrs["front_spread_cells"] = spread / width
         attrs["exact_front"] = norms.exact_front(problem, sol.attrs["t"])
-        radius, mean = shell_profile(sol, problem)
         data["shell_rho"] = ("shell_r", mean)
         coords = {"shell_r": radius}
     else:
@@ -113,9 +104,10 @@ def table(records):
     def column(attr):
         return np.array([float(records[k].attrs.get(attr, np.nan)) for k in keys])
     front = column("front") / column("exact_front") - 1.0
+    fitted = column("front_fit") / column("exact_front") - 1.0
     data = {"cells": ("case", np.array([n for _, n in keys])), "steps": ("case", column("steps")),
             "wall_s": ("case", column("wall_s")), "l1_rho": ("case", column("l1_rho")),
-            "front_error": ("case", front),
+            "front_error": ("case", front), "front_fit_error": ("case", fitted),
             "backend": ("case", np.array([records[k].attrs["backend"] for k in keys]))}
     return xr.Dataset(data, coords={"case": [f"{p}-{n}" for p, n in keys],
                                     "problem": ("case", [p for p, _ in keys])})
@@ -136,13 +128,18 @@ def markdown(records):
         lines.append("")
     sedov = sorted((p, n, r) for (p, n), r in records.items() if p.startswith("sedov"))
     if sedov:
-        lines += ["## Sedov blast: the front (half-height of the shell-mean density) against the similarity solution", "",
-                  "| problem | cells | front | exact | error | peak rho | time loop | where |",
-                  "|---|---|---|---|---|---|---|---|"]
+        lines += ["## Sedov blast: the front against the similarity solution", "",
+                  "The half-height of the shell-mean density, and the front of the similarity profile, "
+                  "smoothed by a Gaussian, fitted to the shells (with the Gaussian's spread in cells; "
+                  "docs/results.md says why both).", "",
+                  "| problem | cells | half-height front | error | fitted front | error | spread | exact | peak rho | time loop | where |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
         for p, n, r in sedov:
             a = r.attrs
-            lines.append(f"| {p} | {n}^{a['dim']} | {a['front']:.4f} | {a['exact_front']:.4f} | "
-                         f"{100 * (a['front'] / a['exact_front'] - 1):+.2f}% | {a['peak_rho']:.3f} | {a['wall_s']:.2f} s | {where(r)} |")
+            lines.append(f"| {p} | {n}^{a['dim']} | {a['front']:.4f} | {100 * (a['front'] / a['exact_front'] - 1):+.2f}% | "
+                         f"{a['front_fit']:.4f} | {100 * (a['front_fit'] / a['exact_front'] - 1):+.2f}% | "
+                         f"{a['front_spread_cells']:.2f} | "
+                         f"{a['exact_front']:.4f} | {a['peak_rho']:.3f} | {a['wall_s']:.2f} s | {where(r)} |")
         lines.append("")
     quads = sorted((p, n, r) for (p, n), r in records.items() if p.startswith("riemann-2d"))
     if quads:
