@@ -4,7 +4,8 @@
 # writes in $OUT/batch.tgz (under 16 MiB: a step's large outputs go to /tmp, not $OUT).
 # Waiting for a card: part 47 (~490 s at most, carry .whl and .next: CUDA against the CPU
 # twin on sod-seed with the flattened launches, the 3D step at 1e5 of both trees, the capped
-# 3D step at 1e7; .next made with
+# 3D step at 1e7), then part 48 (~250 s, carry .whl: the mesh study at the card's sizes, for
+# its fitted Sedov fronts); .next made with
 #   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
 #   git apply --directory=.next reports/perf/patches/flat_launch.patch
 # ). Part 46 (the same carry) ran on 2026-12-25 on an H200 whose host took ~0.5 ms a
@@ -70,8 +71,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|4[0-7]) ;;
-  *) echo "card_batch.sh: part must be 0 to 47, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[0-8]) ;;
+  *) echo "card_batch.sh: part must be 0 to 48, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -519,6 +520,13 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
   python3 -c "from studies.bench.step import step_split; print(step_split(1000000, steps=2, repeats=1, warmup=1, dim=3))" \
   > $OUT/ncu_pairs_3d.txt 2>&1; snap
 (time timeout 100 python3 -m probes.gpu_check $OUT/twin_sedov-2d --seed-only --scenes-only --scene=sedov-2d) > $OUT/twin_sedov-2d.log 2>&1; snap
+;;
+48)
+# the mesh study at the issue's sizes (issue 34; ~250 s at most, carry .whl), so that its
+# records carry the fitted Sedov fronts: its records come back in meshes/runs, from which
+# `sph-verify meshes --out reports/meshes --plan card --sph reports/sedov_3d/sedov_3d.nc`
+# redraws the report here without running a case again
+(time PYTHONPATH=/tmp/site:. timeout 280 python3 -m studies.cli meshes --out $OUT/meshes --plan card --backend cuda) > $OUT/meshes.log 2>&1; snap
 ;;
 47)
 # part 46's steps that ran past their limits on an H200 whose host took 1 ms a launch (the
