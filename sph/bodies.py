@@ -57,7 +57,8 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     modes = modes_of(boundaries)
     search = make_search(dim, reach, wrap_mask(modes), levelled=adaptive)
     edges = make_boundary(dim, modes)
-    density_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)
+    renormalised = "renormalised-diffusion" in terms
+    density_sums, gradient_sums, force_sums = make_pairs(dim, kernel, terms, search, edges)
     if total:  # the density pass takes the strain, the forces its stress (sph.lagrangian)
         strain_sums, stress_forces, strain_store = make_total_lagrangian(dim, kernel, search,
                                                                          "quadratic-fit" in terms)
@@ -151,6 +152,13 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
                 if total:
                     a, moment = strain_sums(i, s)
                     strain_store(i, a, moment, s)
+                elif renormalised:  # with continuity density the pass takes only the gradient
+                    g0, g1, g2 = gradient_sums(i, s)
+                    s.grad_rho[0, i] = g0
+                    if dim > 1:
+                        s.grad_rho[1, i] = g1
+                    if dim > 2:
+                        s.grad_rho[2, i] = g2
                 else:
                     solve_alone(i, True, 0, 0, 0, s)
 
@@ -387,8 +395,9 @@ def make_bodies(dim, kernel, terms, boundaries, reach):
     # what the code depends on (the mode: free and open ends compile alike), the disk cache's key
     return {"spec": (dim, kernel, tuple(sorted(terms)), modes, reach),
             "cell_of": cell_of, "keys": keys, "density": density, "forces": forces, "advance": advance,
-            "correct": correct, "finish": finish, "continuity": continuity, "adaptive": adaptive,
+            "correct": correct, "finish": finish, "density_pass": not continuity or renormalised,
+            "one_thread_density": total or renormalised, "adaptive": adaptive,
             "dim": dim, "pressure_energy": pressure_energy, "diffusion": "density-diffusion" in terms,
-            "elastic": elastic, "corrected": corrected, "total_lagrangian": total,
+            "elastic": elastic, "corrected": corrected,
             "divergence": continuity or switch, "density_sums": density_sums,
             "make_density_solver": make_density_solver, "force_sums": force_sums, "force_store": force_store}

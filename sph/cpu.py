@@ -138,7 +138,7 @@ def build(bodies):
     # no array expressions for the others to convert, and they cost compile time
     jit = numba.njit(parallel=dict(PRANGE_ONLY), error_model="numpy", _nrt=False)
     plan = phases(bodies)
-    rates, time_loop = make_step_plan(jit, plan, bodies["continuity"])
+    rates, time_loop = make_step_plan(jit, plan, bodies["density_pass"])
     finish = bodies["finish"]
 
     @numba.njit(error_model="numpy", _nrt=False)

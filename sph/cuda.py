@@ -100,7 +100,7 @@ class CudaBackend:
 
     def __init__(self, bodies, n, stamped=False):
         self.n = n
-        self.continuity = bodies["continuity"]
+        self.density_pass = bodies["density_pass"]
         # in 1D the keys come out in order nearly every step, and the sort is then the
         # identity: the step launched per phase checks them, sorts in place (a second copy
         # where it permutes) and skips the rest; in 2D/3D some particle changes cell every
@@ -198,7 +198,7 @@ class CudaBackend:
         return make_step_plan(lambda f: f, {
             "advance": launch("k_advance", b, "advance"), "sort": sort, "density": launch("k_density", b, "density"),
             "forces": forces_and_limit, "correct": launch("k_correct", b, "correct"),
-            "finish": launch("k_finish", 1, "finish"), "done": lambda s: False}, self.continuity)
+            "finish": launch("k_finish", 1, "finish"), "done": lambda s: False}, self.density_pass)
 
     def init(self):
         rates, time_loop = self._phases()

@@ -86,7 +86,7 @@ def build(bodies, stamped=False):
     cell_of, density, forces, advance, correct, finish = (
         bodies[k] for k in ("cell_of", "density", "forces", "advance", "correct", "finish"))
     density_sums, force_sums, force_store = (bodies[k] for k in ("density_sums", "force_sums", "force_store"))
-    continuity = bodies["continuity"]
+    density_pass = bodies["density_pass"]
     block_sort, block_count, make_permute = make_block_sort(cell_of)
     grid_permute = make_permute(_grid_barrier)
     done = device(ended)
@@ -175,7 +175,7 @@ def build(bodies, stamped=False):
 
     _, block_loop = make_step_plan(device, {
         "advance": block_advance, "sort": block_sort_phase, "density": block_density, "forces": block_forces,
-        "correct": block_correct, "finish": block_finish, "done": done}, continuity)
+        "correct": block_correct, "finish": block_finish, "done": done}, density_pass)
 
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_block_loop(steps, s, w):
@@ -267,7 +267,7 @@ def build(bodies, stamped=False):
 
     _, group_loop = make_step_plan(device, {
         "advance": group_advance, "sort": group_sort, "density": group_density, "forces": group_forces,
-        "correct": group_correct, "finish": group_finish, "done": done}, continuity)
+        "correct": group_correct, "finish": group_finish, "done": done}, density_pass)
 
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_batch_loop(steps, offsets, cell_offsets, s, w):
@@ -290,7 +290,7 @@ def build(bodies, stamped=False):
     force_div = bodies["divergence"]
     elastic = bodies["elastic"]
     corrected = bodies["corrected"]
-    total = bodies["total_lagrangian"]
+    one_thread = bodies["one_thread_density"]
 
     @device
     def team_sums(busy, i, hi, lane, t, buf, s):
@@ -382,7 +382,7 @@ def build(bodies, stamped=False):
 
     @device
     def grid_density(step, s, w):
-        if total:  # a particle's strain a thread: its sums are 15 (the density's 1 to 4)
+        if one_thread:  # a particle's strain or gradient a thread: its sums are 9 to 15 (the density's 1 to 4)
             for i in range(cuda.grid(1), s.pid.size, cuda.gridsize(1)):
                 density(i, i + 1, s)
             mark(w.stamps, step, 4)
@@ -428,7 +428,7 @@ def build(bodies, stamped=False):
 
     _, grid_loop = make_step_plan(device, {
         "advance": grid_advance, "sort": grid_sort, "density": grid_density, "forces": grid_forces,
-        "correct": grid_correct, "finish": grid_finish, "done": done}, continuity)
+        "correct": grid_correct, "finish": grid_finish, "done": done}, density_pass)
 
     @cuda.jit(**ONE_BLOCK_JIT)
     def k_grid_loop(steps, s, w):

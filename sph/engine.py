@@ -18,7 +18,7 @@ from sph.kernels import KERNELS, SUPPORT
 from sph.neighbours import LEVELS_MAX
 
 TERMS = ("summation-density", "continuity-density", "momentum", "energy", "monaghan-viscosity",
-         "artificial-conductivity", "density-diffusion", "viscosity-switch", "adaptive-h",
+         "artificial-conductivity", "density-diffusion", "renormalised-diffusion", "viscosity-switch", "adaptive-h",
          "pressure-energy", "tait-eos", "gravity", "no-tension", "stiff-eos", "elastic", "von-mises",
          "artificial-stress", "kernel-correction", "johnson-cook", "total-lagrangian", "quadratic-fit")
 DENSITY_TERMS = ("summation-density", "continuity-density")
@@ -238,6 +238,7 @@ def check_terms(terms):
                 if term in terms:
                     bad(f"{term} {why}")
     needs = {"density-diffusion": ("continuity-density", "acts on continuity-density only"),
+             "renormalised-diffusion": ("density-diffusion", "is density-diffusion's Antuono et al. (2010) form"),
              "adaptive-h": ("summation-density", "is solved with summation-density"),
              "pressure-energy": ("summation-density", "is built on summation-density"),
              "viscosity-switch": ("monaghan-viscosity", "needs monaghan-viscosity"),
@@ -368,6 +369,7 @@ def initial_state(scene):
     state["Q"] = z((stress_rows(dim, quadratic) if total else 0, n), np.float64)
     state["fit"] = (fit_rows(np.asarray(scene.pos, np.float64), scene.h, scene.m, scene.rho0, scene.kernel)
                     if quadratic else z((0, n), np.float64))
+    state["grad_rho"] = z((dim if "renormalised-diffusion" in scene.terms else 0, n), np.float64)
     state["nbr"] = z((list_rows(scene), n), np.uint32)
     return {k: state[k] for k in STATE}
 

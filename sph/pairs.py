@@ -72,11 +72,40 @@ def lists_pairs(terms):
     return "adaptive-h" not in terms and "summation-density" in terms
 
 
+@numba.njit(inline="always")
+def solve_moment(m, b, dim):
+    """x with M x = b for the symmetric moment matrix M (xx, yy, zz, xy, xz, yz), by
+    Cramer's rule; zero where M is singular to round-off (neighbours that do not span
+    the dimension: a particle alone, or its neighbours in a line)."""
+    mxx, myy, mzz, mxy, mxz, myz = m
+    b0, b1, b2 = b
+    if dim == 1:
+        return (b0 / mxx if mxx > 0.0 else 0.0), 0.0, 0.0
+    if dim == 2:
+        det = mxx * myy - mxy * mxy
+        if not abs(det) > 1e-12 * (mxx + myy) ** 2:
+            return 0.0, 0.0, 0.0
+        return (myy * b0 - mxy * b1) / det, (mxx * b1 - mxy * b0) / det, 0.0
+    c00 = myy * mzz - myz * myz
+    c01 = mxz * myz - mxy * mzz
+    c02 = mxy * myz - mxz * myy
+    det = mxx * c00 + mxy * c01 + mxz * c02
+    if not abs(det) > 1e-12 * (mxx + myy + mzz) ** 3:
+        return 0.0, 0.0, 0.0
+    c11 = mxx * mzz - mxz * mxz
+    c12 = mxy * mxz - mxx * myz
+    c22 = mxx * myy - mxy * mxy
+    return ((c00 * b0 + c01 * b1 + c02 * b2) / det, (c01 * b0 + c11 * b1 + c12 * b2) / det,
+            (c02 * b0 + c12 * b1 + c22 * b2) / det)
+
+
 def make_pairs(dim, kernel, terms, search, boundary):
-    """density_sums(i, hi, lane, lanes, s) and force_sums(i, lane, lanes, s)."""
+    """density_sums(i, hi, lane, lanes, s), gradient_sums(i, s) and force_sums(i, lane,
+    lanes, s)."""
     w, dwdr = make_kernel(kernel, dim)
     conductivity = "artificial-conductivity" in terms
     diffusion = "density-diffusion" in terms
+    renormalised = "renormalised-diffusion" in terms
     switch = "viscosity-switch" in terms
     divergence = "continuity-density" in terms or switch
     adaptive = "adaptive-h" in terms
@@ -162,6 +191,51 @@ def make_pairs(dim, kernel, terms, search, boundary):
         gdz = s.par[G] * (s.pos[top, u] - s.pos[top, i] + rz)
         rho = s.rho[u] * (1.0 + gdz / (s.c[u] * s.c[u]))
         return rho, s.p[u] + 0.5 * (s.rho[u] + rho) * gdz, s.c[u]
+
+    @numba.njit(inline="always")
+    def gradient_sums(i, s):
+        """Particle i's renormalised density gradient (Antuono et al. 2010), the
+        renormalised-diffusion term's: L_i sum_j (rho_j - rho_i) grad_i W_ij V_j with L_i
+        the inverse of sum_j (x_j - x_i) x grad_i W_ij V_j, exact for a linear density
+        field wherever i's neighbours span the dimension (at a free surface too, where the
+        plain sum is short by the missing half of the kernel). Wall images take their
+        hydrostatic density, as in the forces."""
+        m, h, rho = s.m, s.h, s.rho
+        rhoi, hi = rho[i], h[i]
+        b0, b1, b2 = 0.0, 0.0, 0.0
+        mxx, myy, mzz, mxy, mxz, myz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        li = level_of(i, s)
+        xi_box = origin(i, s)
+        for img in range(images(i, s)):
+            mirror = image_kind(i, s, img)
+            for level in range(levels(s)):
+                at = search_from(i, li, level, s)
+                for o in range(segments(i, li, level, s)):
+                    start, count = segment(at, level, o, s)
+                    for j in range(start, start + count):
+                        u = numba.uint64(j)
+                        r0, r1, r2 = separation(xi_box, u, s, mirror)
+                        d2 = r0 * r0 + r1 * r1 + r2 * r2
+                        hij = 0.5 * (hi + h[u])
+                        if d2 >= (SUPPORT * hij) ** 2 or d2 == 0.0:
+                            continue
+                        r = abs(r0) if dim == 1 else math.sqrt(d2)
+                        if hydrostatic and mirror != 0:
+                            rhoj = image_state(u, r1 if dim == 2 else r2, s, i)[0]
+                        else:
+                            rhoj = rho[u]
+                        vf = m[u] / rhoj * dwdr(r, 1.0 / hij) / r  # V_j grad_i W = vf (x_i - x_j)
+                        jump = (rhoj - rhoi) * vf
+                        b0 += jump * r0
+                        b1 += jump * r1
+                        b2 += jump * r2
+                        mxx -= vf * r0 * r0
+                        myy -= vf * r1 * r1
+                        mzz -= vf * r2 * r2
+                        mxy -= vf * r0 * r1
+                        mxz -= vf * r0 * r2
+                        myz -= vf * r1 * r2
+        return solve_moment((mxx, myy, mzz, mxy, mxz, myz), (b0, b1, b2), dim)
 
     @numba.njit(inline="always")
     def force_sums(i, lane, lanes, s):
@@ -354,7 +428,19 @@ def make_pairs(dim, kernel, terms, search, boundary):
                         if divergence:
                             divi += m[u] * f * vr
                         if diffusion:
-                            if hydrostatic:
+                            if renormalised:
+                                # Antuono et al.'s psi_ij: the jump less the linear part the
+                                # pair's mean gradient accounts for; an image takes i's gradient
+                                gr0, gr1, gr2 = (s.grad_rho[0, i], s.grad_rho[1, i] if dim > 1 else 0.0,
+                                                 s.grad_rho[2, i] if dim > 2 else 0.0)
+                                if mirror == 0:
+                                    gr0 = 0.5 * (gr0 + s.grad_rho[0, u])
+                                    if dim > 1:
+                                        gr1 = 0.5 * (gr1 + s.grad_rho[1, u])
+                                    if dim > 2:
+                                        gr2 = 0.5 * (gr2 + s.grad_rho[2, u])
+                                jump = rhoi - rhoj - (gr0 * r0 + gr1 * r1 + gr2 * r2)
+                            elif hydrostatic:
                                 # only the departure from the hydrostatic state diffuses: its
                                 # pressure jump, -rho g dz to second order, in density units
                                 cij = 0.5 * (ci + cj)
@@ -367,4 +453,4 @@ def make_pairs(dim, kernel, terms, search, boundary):
         return (a0, a1, a2, dei, drhoi, divi, vsig, (g00, g01, g02, g10, g11, g12, g20, g21, g22),
                 (mxx, myy, mzz, mxy, mxz, myz))
 
-    return density_sums, force_sums
+    return density_sums, gradient_sums, force_sums

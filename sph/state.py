@@ -11,7 +11,7 @@ solid's symmetric 3 x 3 tensors, TENSOR rows in the component order XX, YY, ZZ, 
 YZ, with elastic; its plastic strain, one row, with von-mises; its strain rate and
 temperature rise, one row each, with johnson-cook; with total-lagrangian a particle's
 reference position (dim rows), stress tensor (dim^2 rows) and, with quadratic-fit, its
-fit's weights (10 rows); the pair list,
+fit's weights (10 rows); with renormalised-diffusion the density gradient (dim rows); the pair list,
 sph.pairs.LIST_ROWS rows where the scene's terms allow one), "particle" (N,), "cell" (one per grid cell) and "case" (the
 control, grid and parameter values of one scene: stacked one row a case in a batch).
 Fields the sort does not carry are recomputed from the carried ones after it."""
@@ -64,6 +64,8 @@ FIELDS = (
     ("Q", "rows", False),
     # with quadratic-fit, the fit's weights B of each particle's reference neighbours
     ("fit", "rows", True),
+    # renormalised-diffusion: each particle's renormalised density gradient, from the density pass
+    ("grad_rho", "rows", False),
     # the density pass's list of each particle's neighbours for the forces (sph.pairs)
     ("nbr", "rows", False),
 )

@@ -13,7 +13,7 @@ within this call (clock marks)."""
 from sph.state import DONE
 
 
-def make_step_plan(jit, phases, continuity):
+def make_step_plan(jit, phases, density_pass):
     """(rates, time_loop) compiled with `jit` from a loop's phases (a mapping by name):
     rates(step, s, w) sorts and takes the density and the forces, True unless the run has
     ended (a run's first rates come from it); time_loop(steps, s, w) advances `steps` steps,
@@ -26,7 +26,7 @@ def make_step_plan(jit, phases, continuity):
         sort(step, s, w)
         if done(s):
             return False
-        if not continuity:
+        if density_pass:  # continuity density skips it, unless a term takes its sums
             density(step, s, w)
         forces(step, s, w)
         return True

@@ -14,7 +14,9 @@ def add_parser(sub):
     lq.add_argument("--n", type=int, nargs="+", help="particle counts across the column for every scene "
                     "(default: each scene's H/40, H/80, H/160; spheric-test2's n = 29, 38, 58)")
     lq.add_argument("--density", nargs="+", choices=liquid_study.DENSITIES, default=list(liquid_study.DENSITIES),
-                    help="density methods (default: both; the others run at the middle resolution)")
+                    help="density methods: continuity (Molteni & Colagrossi's diffusion), renormalised "
+                    "(continuity with Antuono et al.'s diffusion), summation (default: all three; the first "
+                    "named at every resolution, the others at the middle one)")
     lq.add_argument("--backend", default="auto", help="auto | cpu | cuda (default: %(default)s)")
     lq.set_defaults(func=_run)
 

@@ -23,16 +23,18 @@ PLAN = {"hydrostatic-2d": (20, 40, 80), "dam-break-2d": (20, 40, 80), "dam-break
 # the 3D dam break on a box, run when asked for (--scenes): 9,000 to 70,000 particles on
 # a CPU; a card's 1.1 million is n = 145
 MORE = {"spheric-test2": (29, 38, 58)}
-DENSITIES = ("continuity", "summation")
+# continuity density with Molteni & Colagrossi's diffusion, with Antuono et al.'s
+# renormalised form of it, and summation density (no diffusion)
+DENSITIES = ("continuity", "renormalised", "summation")
 
 
 def cases(plan, densities):
-    """(scene, n, density) of the study: every resolution with continuity density, the
+    """(scene, n, density) of the study: every resolution with the first density, the
     coarsest but one (the middle) with each other density too."""
     out = []
     for name, ns in plan.items():
-        out += [(name, n, "continuity") for n in ns]
-        out += [(name, ns[len(ns) // 2], d) for d in densities if d != "continuity"]
+        out += [(name, n, densities[0]) for n in ns]
+        out += [(name, ns[len(ns) // 2], d) for d in densities[1:]]
     return out
 
 
@@ -46,9 +48,13 @@ def run(out, plan=PLAN, densities=DENSITIES, backend="auto", stream=print, keep_
     def run_one(key, pace, keep):
         name, n, density = key
         problem, method = scenes.method_for(name, {"n": n})
-        if density != "continuity":  # diffusion acts on continuity density alone
+        if density == "renormalised":
+            method = dict(method, terms=list(method["terms"]) + ["renormalised-diffusion"])
+        elif density != "continuity":  # diffusion acts on continuity density alone
             method = dict(method, terms=[t for t in method["terms"] if t != "density-diffusion"])
-        return run_liquid(problem, scenes.with_density(method, density), backend=backend, pace=pace, keep=keep)[0]
+        density_term = "continuity" if density == "renormalised" else density
+        return run_liquid(problem, scenes.with_density(method, density_term), backend=backend, pace=pace,
+                          keep=keep)[0]
 
     solutions = run_cases(todo, stream, run_one, keep_every)
     table = summarize(solutions)

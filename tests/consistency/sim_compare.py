@@ -33,6 +33,9 @@ CASES = {
     "sod-tiny": ("sod", {"n": 80}, "summation"),
     "plane-2d": (None, {}, "summation"),
     "dam-break-liquid": ("dam-break-2d", {"n": 6}, "continuity"),
+    "dam-break-renormalised": ("dam-break-2d", {"n": 6, "terms": ["continuity-density", "momentum", "tait-eos",
+                                                                  "gravity", "monaghan-viscosity", "density-diffusion",
+                                                                  "renormalised-diffusion"]}, "continuity"),
     "solid-2d": (None, {}, "continuity"),
     "solid-tl": ("plate-2d-tl", {"n": 2}, None),
     "solid-tl-quadratic": ("plate-2d-tl-quadratic", {"n": 4}, None),
@@ -46,7 +49,7 @@ SHUFFLED = ("walls-summation", "sod-tiny")
 GRID = ("cuda-phases", "cuda-grid")
 PATHS = {"sod-summation": ("cuda-phases", "cuda-tiled"), "wave-continuity-periodic": GRID,
          "walls-summation": GRID + ("cuda-grid-stamped",), "sod-every-term": GRID, "sod-float32": ("cuda-phases",),
-         "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID,
+         "sod-tiny": ("cuda-fallback",), "plane-2d": GRID, "dam-break-liquid": GRID, "dam-break-renormalised": GRID,
          "solid-2d": GRID, "solid-tl": GRID, "solid-tl-quadratic": GRID}
 
 

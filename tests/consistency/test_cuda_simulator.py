@@ -10,7 +10,8 @@ import background
 # started by conftest when collection ends: two processes, about equal, so that the
 # simulator's share of the suite runs on both cores once the rest is done
 SIM_SCRIPTS = ("sim_compare.py walls-summation sod-every-term plane-2d dam-break-liquid solid-tl-quadratic",
-               "sim_compare.py sod-summation wave-continuity-periodic sod-float32 sod-tiny solid-2d solid-tl")
+               "sim_compare.py sod-summation wave-continuity-periodic sod-float32 sod-tiny solid-2d solid-tl "
+               "dam-break-renormalised")
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +25,7 @@ def differences():
 CASES = [("sod-summation", "cuda-phases"), ("sod-summation", "cuda-tiled"), ("sod-float32", "cuda-phases"),
          ("sod-tiny", "cuda-fallback")] + [
     (c, p) for c in ("wave-continuity-periodic", "walls-summation", "sod-every-term", "plane-2d", "dam-break-liquid",
-                     "solid-2d", "solid-tl", "solid-tl-quadratic")
+                     "dam-break-renormalised", "solid-2d", "solid-tl", "solid-tl-quadratic")
     for p in ("cuda-phases", "cuda-grid")] + [("walls-summation", "cuda-grid-stamped")]
 
 
