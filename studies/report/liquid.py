@@ -159,7 +159,8 @@ def figure(solutions, problem, path):
 
     probes = list(problem.probes) if not problem.at_rest and problem.probes else []
     gauges = list(problem.gauges) if not problem.at_rest and not probes else []
-    panels = max(1, len(probes)) + len(gauges)
+    # at rest: the pressure and, beside it, its error, where continuity density's is visible
+    panels = 2 if problem.at_rest else max(1, len(probes)) + len(gauges)
     across = min(panels, 3)
     down = -(-panels // across)
     fig, axes = plt.subplots(down, across, figsize=(6.4 * across, 4.4 * down), squeeze=False)
@@ -178,6 +179,14 @@ def figure(solutions, problem, path):
         ax.plot(1.0 - z, z, "k-", lw=1, label="rho0 g (H - height)")
         ax.set(xlabel="p / (rho0 g H)", ylabel="height / H", title=f"{problem.name} at t sqrt(g/H) = "
                f"{problem.t_end * np.sqrt(problem.g / problem.H):.0f}")
+        ax = axes[1]
+        for label, sol in solutions.items():
+            height = positions(sol)[-1]
+            error = (sol["p"] - problem.rho0 * problem.g * (problem.H - height)) / (problem.rho0 * problem.g * problem.H)
+            ax.plot(100.0 * error, height / problem.H, ".", ms=2, color=colour[label], label=label)
+        ax.axvline(0.0, color="k", lw=1)
+        ax.set(xlabel="(p - rho0 g (H - height)) / (rho0 g H), % (clipped)", ylabel="height / H",
+               title="pressure error", xlim=(-2.0, 2.0))
     elif probes:
         measured = experiments.wall_pressure()
         for ax, probe in zip(axes, probes):
