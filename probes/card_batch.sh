@@ -5,7 +5,7 @@
 # Waiting for a card: part 47 (~490 s at most, carry .whl and .next: CUDA against the CPU
 # twin on sod-seed with the flattened launches, the 3D step at 1e5 of both trees, the capped
 # 3D step at 1e7), then part 48 (~250 s, carry .whl: the mesh study at the card's sizes, for
-# its fitted Sedov fronts); .next made with
+# its fitted Sedov fronts); with a short lease part 49 (~300 s: part 47's twin alone); .next made with
 #   rm -rf .next && mkdir .next && git archive HEAD sph studies reference probes | tar -x -C .next
 #   git apply --directory=.next reports/perf/patches/flat_launch.patch
 # ). Part 46 (the same carry) ran on 2026-12-25 on an H200 whose host took ~0.5 ms a
@@ -71,8 +71,8 @@
 #   .prev  main before the fewer-reciprocals change (66d7ec1), the same way
 # The 256-thread grid loop is made here, from this tree.
 case "${1:-}" in
-  [0-9]|[12][0-9]|3[0-9]|4[0-8]) ;;
-  *) echo "card_batch.sh: part must be 0 to 48, not '${1:-}'" >&2; exit 2 ;;
+  [0-9]|[12][0-9]|3[0-9]|4[0-9]) ;;
+  *) echo "card_batch.sh: part must be 0 to 49, not '${1:-}'" >&2; exit 2 ;;
 esac
 [ -n "${OUT:-}" ] || { echo "card_batch.sh: OUT must name the folder that comes back (the device sets it)" >&2; exit 2; }
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -527,6 +527,11 @@ timeout 170 ncu --clock-control none --kernel-name regex:'k_forces|k_density' --
 # `sph-verify meshes --out reports/meshes --plan card --sph reports/sedov_3d/sedov_3d.nc`
 # redraws the report here without running a case again
 (time PYTHONPATH=/tmp/site:. timeout 280 python3 -m studies.cli meshes --out $OUT/meshes --plan card --backend cuda) > $OUT/meshes.log 2>&1; snap
+;;
+49)
+# part 47's first step alone, for a lease too short for the rest (~300 s): CUDA against
+# the CPU twin on sod-seed with .next (carry it: the flattened launches)
+(cd .next && time PYTHONPATH=/tmp/site:. timeout 240 python3 -m probes.gpu_check $OUT/twin_seed_next --seed-only) > $OUT/twin_seed_next.log 2>&1; snap
 ;;
 47)
 # part 46's steps that ran past their limits on an H200 whose host took 1 ms a launch (the
