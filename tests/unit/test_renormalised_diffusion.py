@@ -9,20 +9,23 @@ from sph import engine
 from sph.cpu import CpuBackend
 from sph.pairs import solve_moment
 
-BASE = ("continuity-density", "momentum", "tait-eos", "monaghan-viscosity", "density-diffusion")
+# the liquid's terms as the dam break's scene has them (its compiled loops are the CUDA
+# simulator twin's and test_liquid_terms'), gravity off: g = 0 below
+LIQUID = ("continuity-density", "momentum", "tait-eos", "gravity", "monaghan-viscosity", "density-diffusion")
 SLOPE = (3.0, -7.0)  # kg/m^4 on 1000 kg/m^3 across a unit square: a 0.7% rise
 
 
 def _lattice_rates(terms, n=16):
     """drho/dt and the density gradient of an n x n lattice at rest on a linear density
-    field, free on every side (no images: every edge is a free surface)."""
+    field, a unit square in the middle of a walled box twice as wide, so that no wall is
+    within a support (every edge of the square is a free surface)."""
     dx = 1.0 / n
-    axis = (np.arange(n) + 0.5) * dx
+    axis = 0.5 + (np.arange(n) + 0.5) * dx
     pos = np.array([g.ravel() for g in np.meshgrid(axis, axis, indexing="ij")])
     rho = 1000.0 + SLOPE[0] * pos[0] + SLOPE[1] * pos[1]
     scene = engine.Scene(pos=pos, vel=np.zeros_like(pos), rho=rho, e=np.zeros(n * n), m=rho * dx * dx,
-                         h=np.full(n * n, 2.0 * dx), gamma=7.0, t_end=1.0, domain=(0.0, 1.0), boundary="free",
-                         box=((0.0, 1.0),), transverse=("free",), terms=terms, kernel="wendland-c2", alpha=0.02,
+                         h=np.full(n * n, 2.0 * dx), gamma=7.0, t_end=1.0, domain=(0.0, 2.0), boundary="walls",
+                         box=((0.0, 2.0),), transverse=("walls",), terms=terms, kernel="wendland-c2", alpha=0.02,
                          beta=0.0, delta=0.1, rho0=1000.0, c0=10.0, g=0.0)
     scene.validate()
     be = CpuBackend(engine.compiled_bodies(scene), scene.n)
@@ -32,15 +35,15 @@ def _lattice_rates(terms, n=16):
 
 
 def test_renormalised_gradient_is_exact_for_a_linear_field_at_every_particle():
-    out = _lattice_rates(BASE + ("renormalised-diffusion",))
+    out = _lattice_rates(LIQUID + ("renormalised-diffusion",))
     for k, slope in enumerate(SLOPE):
         assert np.abs(out["grad_rho"][k] - slope).max() < 1e-9 * abs(slope)
 
 
 def test_renormalised_diffusion_leaves_a_linear_field_where_the_plain_form_diffuses_it():
     # at rest the continuity equation's divergence term is zero: drho/dt is the diffusion
-    plain = np.abs(_lattice_rates(BASE)["drho"]).max()
-    renormalised = np.abs(_lattice_rates(BASE + ("renormalised-diffusion",))["drho"]).max()
+    plain = np.abs(_lattice_rates(LIQUID)["drho"]).max()
+    renormalised = np.abs(_lattice_rates(LIQUID + ("renormalised-diffusion",))["drho"]).max()
     # the plain jump rho_i - rho_j is the field's own slope across the pair; where the
     # kernel is cut off (the edges) it does not cancel: of order delta h c0 |grad rho| / h
     assert plain > 1e-2
