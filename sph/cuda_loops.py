@@ -436,7 +436,7 @@ def build(bodies, stamped=False):
         block 0 advances and counts the cells, then every block takes its share of the
         particles: of the permutation into cell order where the keys came out of order,
         a team of TEAM threads a particle for density and forces, one thread a particle
-        to correct. Four grid barriers a step (three with continuity density), four more
+        to correct. Four grid barriers a step (three where the density pass is skipped), four more
         where it permutes; a step's close runs at the start of the next. `w.stamps` (steps, GRID_MARKS, blocks) takes
         each block's clock at the phases' edges."""
         buf = cuda.shared.array((SCAN_THREADS, 3), dtype=np.float64)
