@@ -19,10 +19,8 @@ def measures(sol, problem):
     from studies.problems.implosion import post_shock_density
     out = {"L1": norms.errors(sol, problem)["L1"]}
     if problem.kind == "sedov":
-        centres, means, width = norms.shells(sol, problem)
-        front, peak = norms.half_height(centres, means, problem.blast["rho0"])
-        fitted, spread = norms.fitted_front(centres, means, width, problem, sol.attrs["t"])
-        out.update(front=front, peak_rho=peak, front_fit=fitted, front_spread_cells=spread / width)
+        f = norms.fronts(sol, problem)
+        out.update(front=f["front"], peak_rho=f["peak"], front_fit=f["fitted"], front_spread_cells=f["spread"])
     if problem.kind == "implosion":
         out.update(plateau_rho=norms.implosion_plateau(sol, problem),
                    exact_plateau=post_shock_density(problem.gamma, problem.dim, problem.stream["rho0"]))

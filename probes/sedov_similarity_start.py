@@ -58,12 +58,10 @@ def main(argv):
             start = time.perf_counter()
             res = fv.solve(w, shape, dx, problem.t_end - t0, g, boundary=bc)
             sol = _solution(problem, pos, res["w"], dx, t0 + res["t"], "muscl", {"cells": cells}, res)
-            centres, means, width = norms.shells(sol, problem)
-            half, peak = norms.half_height(centres, means, b["rho0"])
-            fit, spread = norms.fitted_front(centres, means, width, problem, problem.t_end)
+            f = norms.fronts(sol, problem)
             print(f"{cells}^3, R0 = {r0:g} (t0 = {t0:.3e}), energy on the mesh {blast:.5f}: front by half-height "
-                  f"{100 * (half / exact - 1):+.2f}%, fitted {100 * (fit / exact - 1):+.2f}% (spread "
-                  f"{spread / width:.2f} cells), peak {peak:.3f}, {res['steps']} steps, "
+                  f"{100 * (f['front'] / exact - 1):+.2f}%, fitted {100 * (f['fitted'] / exact - 1):+.2f}% (spread "
+                  f"{f['spread']:.2f} cells), peak {f['peak']:.3f}, {res['steps']} steps, "
                   f"{time.perf_counter() - start:.0f} s", flush=True)
 
 

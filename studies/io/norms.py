@@ -151,6 +151,18 @@ def fitted_front(centres, means, width, problem, t):
     return float(q[0]), float(q[1])
 
 
+def fronts(solution, problem):
+    """A Sedov blast's front by both measures, from its shell means (`shells`): a dict of
+    the half-height radius `front` and `peak` density (`half_height`), the `fitted`
+    radius and its Gaussian's `spread` in shells (`fitted_front`), and the shells'
+    `centres`, `means` and `width`."""
+    centres, means, width = shells(solution, problem)
+    front, peak = half_height(centres, means, problem.blast["rho0"])
+    fitted, spread = fitted_front(centres, means, width, problem, solution.attrs["t"])
+    return {"front": front, "peak": peak, "fitted": fitted, "spread": spread / width, "centres": centres,
+            "means": means, "width": width}
+
+
 def exact_front(problem, t):
     """The exact shock radius at t of a 2D or 3D radial problem (Sedov's blast front,
     Noh's shock), or None for a problem without one."""
@@ -168,12 +180,10 @@ def radial_summary(solution, problem):
     values, or a shear flow's mode amplitude; None for other problems."""
     if problem.kind == "sedov" and problem.dim > 1:
         exact = exact_front(problem, solution.attrs["t"])
-        centres, means, width = shells(solution, problem)
-        front, peak = half_height(centres, means, problem.blast["rho0"])
-        fitted, spread = fitted_front(centres, means, width, problem, solution.attrs["t"])
-        return (f"shock front r = {front:.4g} (exact {exact:.4g}, {100 * (front / exact - 1):+.2f}%; fitted "
-                f"{fitted:.4g}, {100 * (fitted / exact - 1):+.2f}%, spread over {spread / width:.2f} shells), "
-                f"peak rho {peak:.4g}")
+        f = fronts(solution, problem)
+        return (f"shock front r = {f['front']:.4g} (exact {exact:.4g}, {100 * (f['front'] / exact - 1):+.2f}%; "
+                f"fitted {f['fitted']:.4g}, {100 * (f['fitted'] / exact - 1):+.2f}%, spread over "
+                f"{f['spread']:.2f} shells), peak rho {f['peak']:.4g}")
     if problem.kind == "kelvin-helmholtz":
         return f"mode amplitude {problem.mode_amplitude(solution):.4e} (seeded {problem.layers['amplitude']:g})"
     if problem.kind == "implosion":

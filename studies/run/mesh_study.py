@@ -41,13 +41,11 @@ def record(sol, problem, backend):
     if problem.has_exact:
         attrs["l1_rho"] = norms.errors(sol, problem)["L1"]["rho"]
     if problem.kind == "sedov":
-        radius, mean, width = norms.shells(sol, problem)
-        attrs["front"], attrs["peak_rho"] = norms.half_height(radius, mean, problem.blast["rho0"])
-        attrs["front_fit"], spread = norms.fitted_front(radius, mean, width, problem, sol.attrs["t"])
-        attrs["front_spread_cells"] = spread / width
-        attrs["exact_front"] = norms.exact_front(problem, sol.attrs["t"])
-        data["shell_rho"] = ("shell_r", mean)
-        coords = {"shell_r": radius}
+        f = norms.fronts(sol, problem)
+        attrs.update(front=f["front"], peak_rho=f["peak"], front_fit=f["fitted"], front_spread_cells=f["spread"],
+                     exact_front=norms.exact_front(problem, sol.attrs["t"]))
+        data["shell_rho"] = ("shell_r", f["means"])
+        coords = {"shell_r": f["centres"]}
     else:
         coords = {}
     if "mode_amplitude" in sol:

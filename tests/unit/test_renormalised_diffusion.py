@@ -31,7 +31,7 @@ def _lattice_rates(terms, n=16):
     be = CpuBackend(engine.compiled_bodies(scene), scene.n)
     be.load(engine.initial_state(scene))
     be.init()
-    return engine._sorted(be.fetch(("pid", "drho", "grad_rho", "rho")))
+    return engine._sorted(be.fetch(("pid", "drho", "grad_rho")))
 
 
 def test_renormalised_gradient_is_exact_for_a_linear_field_at_every_particle():
